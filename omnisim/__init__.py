@@ -1,0 +1,30 @@
+"""omnisim: a MuJoCo testbed for the collision-free Lyapunov controller of an omni-directional vehicle.
+
+The controller is M. Galicki's, "Collision-free control of an omni-directional vehicle", Robotics and
+Autonomous Systems 57 (2009). ``import omnisim`` registers the Gymnasium environment ``omnisim/OmniNav-v0``.
+"""
+
+from omnisim.errors import (
+    GeometryError,
+    ModelError,
+    ModelNotFoundError,
+    OmnisimError,
+    RenderError,
+    ScenarioError,
+    SimulationError,
+)
+from omnisim.vehicle import VehicleGeometry
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "GeometryError",
+    "ModelError",
+    "ModelNotFoundError",
+    "OmnisimError",
+    "RenderError",
+    "ScenarioError",
+    "SimulationError",
+    "VehicleGeometry",
+    "__version__",
+]

@@ -1,0 +1,126 @@
+"""Vehicle geometry: where the wheels are and what the platform's outline is.
+
+Conventions (the paper's, Fig. 1): the body frame has its origin at the platform centre. Wheel ``i`` sits at
+``d (cos α_i, sin α_i)`` and rolls along ``t_i = (-sin α_i, cos α_i)``, perpendicular to the line from the centre
+(the wheel's axle is radial). A wheel's *rim speed* ``u_i`` [m/s] is the speed of its contact point along
+``t_i``; with the body at heading θ, ``u_i = -sin(θ+α_i) ẋ + cos(θ+α_i) ẏ + d θ̇``, the paper's row of W(q).
+A physical wheel of rolling radius ``r`` turns at ``ω_i = u_i / r`` [rad/s].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from omnisim.errors import GeometryError
+
+
+def _check_positive_finite(name: str, value: float) -> None:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise GeometryError(f"vehicle geometry: {name} must be a positive finite number [m], got {value!r}")
+
+
+@dataclass(frozen=True)
+class VehicleGeometry:
+    """The kinematic parameters of an omniwheel platform, validated on construction.
+
+    Attributes:
+        mounting_angles: α_i [rad], the direction of wheel i from the centre in the body frame, one per wheel.
+        d: distance from the platform centre to every wheel [m] (the paper's d).
+        wheel_radius: rolling radius r [m], centre of the wheel to the roller surface.
+        outline: the platform polygon in the body frame [m], vertices counter-clockwise; side i joins vertex i
+            to vertex i+1 (cyclically). These sides are what the collision constraints c^j measure.
+        name: a label for messages and recordings.
+    """
+
+    mounting_angles: tuple[float, ...]
+    d: float
+    wheel_radius: float
+    outline: tuple[tuple[float, float], ...]
+    name: str = "vehicle"
+    _sides: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        angles = tuple(float(a) for a in self.mounting_angles)
+        if len(angles) < 3:
+            raise GeometryError(
+                f"vehicle geometry: mounting_angles needs at least 3 wheels for a holonomic platform, "
+                f"got {len(angles)} ({angles!r})"
+            )
+        if not all(math.isfinite(a) for a in angles):
+            raise GeometryError(f"vehicle geometry: mounting_angles must be finite [rad], got {angles!r}")
+        _check_positive_finite("d", self.d)
+        _check_positive_finite("wheel_radius", self.wheel_radius)
+        outline = tuple((float(x), float(y)) for x, y in self.outline)
+        if len(outline) < 3 or not all(math.isfinite(c) for p in outline for c in p):
+            raise GeometryError(
+                f"vehicle geometry: outline must be at least 3 finite vertices [m], got {self.outline!r}"
+            )
+        pts = np.asarray(outline)
+        area2 = float(np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1]))
+        if area2 <= 0:
+            raise GeometryError(
+                f"vehicle geometry: outline must be counter-clockwise with positive area, got {outline!r}"
+            )
+        object.__setattr__(self, "mounting_angles", angles)
+        object.__setattr__(self, "d", float(self.d))
+        object.__setattr__(self, "wheel_radius", float(self.wheel_radius))
+        object.__setattr__(self, "outline", outline)
+        w = self.wheel_matrix_body()
+        sv = np.linalg.svd(w, compute_uv=False)
+        if sv[-1] < 1e-9 * max(sv[0], 1.0):
+            raise GeometryError(
+                f"vehicle geometry: the wheel matrix of mounting_angles {angles!r} with d={self.d!r} lacks full "
+                f"column rank (singular values {sv.tolist()!r}); the platform is not holonomic"
+            )
+        sides = np.stack([pts, np.roll(pts, -1, axis=0)], axis=1)
+        sides.setflags(write=False)
+        object.__setattr__(self, "_sides", sides)
+
+    @classmethod
+    def regular(
+        cls, n_wheels: int, d: float = 1.0, wheel_radius: float = 1.0, phase: float = 0.0, name: str = ""
+    ) -> VehicleGeometry:
+        """Wheels evenly spaced (α_i = phase + 2π i / n) at the vertices of a regular polygon of circumradius d.
+
+        With ``n_wheels=3, d=1`` this is the paper's platform (side l = √3 m); with 4 the square of the
+        four-wheel platform. ``wheel_radius=1`` makes rim speeds and wheel speeds equal, as in the paper.
+        """
+        if not isinstance(n_wheels, int) or n_wheels < 3:
+            raise GeometryError(f"vehicle geometry: n_wheels must be an integer >= 3, got {n_wheels!r}")
+        angles = tuple(phase + 2.0 * math.pi * i / n_wheels for i in range(n_wheels))
+        outline = tuple((d * math.cos(a), d * math.sin(a)) for a in angles)
+        return cls(angles, d, wheel_radius, outline, name=name or f"regular{n_wheels}")
+
+    @property
+    def n_wheels(self) -> int:
+        """Number of wheels (controls)."""
+        return len(self.mounting_angles)
+
+    @property
+    def n_sides(self) -> int:
+        """Number of platform sides (each one collision constraint per obstacle)."""
+        return len(self.outline)
+
+    @property
+    def sides(self) -> np.ndarray:
+        """Sides in the body frame, shape (n_sides, 2, 2): [side, endpoint, xy] [m] (read-only)."""
+        return self._sides
+
+    @property
+    def wheel_positions(self) -> np.ndarray:
+        """Wheel centres in the body frame, shape (n_wheels, 2) [m]."""
+        a = np.asarray(self.mounting_angles)
+        return self.d * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+    @property
+    def circumradius(self) -> float:
+        """Largest distance from the centre to an outline vertex [m]."""
+        return float(np.max(np.hypot(*np.asarray(self.outline).T)))
+
+    def wheel_matrix_body(self) -> np.ndarray:
+        """W at heading 0, shape (n_wheels, 3): rim speeds [m/s] from (ẋ [m/s], ẏ [m/s], θ̇ [rad/s])."""
+        a = np.asarray(self.mounting_angles)
+        return np.stack([-np.sin(a), np.cos(a), np.full_like(a, self.d)], axis=1)
