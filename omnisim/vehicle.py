@@ -41,6 +41,7 @@ class VehicleGeometry:
     outline: tuple[tuple[float, float], ...]
     name: str = "vehicle"
     _sides: np.ndarray = field(init=False, repr=False, compare=False)
+    _body_jacobian: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         angles = tuple(float(a) for a in self.mounting_angles)
@@ -78,6 +79,9 @@ class VehicleGeometry:
         sides = np.stack([pts, np.roll(pts, -1, axis=0)], axis=1)
         sides.setflags(write=False)
         object.__setattr__(self, "_sides", sides)
+        pinv = np.linalg.solve(w.T @ w, w.T)
+        pinv.setflags(write=False)
+        object.__setattr__(self, "_body_jacobian", pinv)
 
     @classmethod
     def regular(
@@ -119,6 +123,11 @@ class VehicleGeometry:
     def circumradius(self) -> float:
         """Largest distance from the centre to an outline vertex [m]."""
         return float(np.max(np.hypot(*np.asarray(self.outline).T)))
+
+    @property
+    def body_jacobian(self) -> np.ndarray:
+        """J at heading 0, shape (3, n_wheels): W(0)⁻¹ for three wheels, (WᵀW)⁻¹Wᵀ for more (read-only)."""
+        return self._body_jacobian
 
     def wheel_matrix_body(self) -> np.ndarray:
         """W at heading 0, shape (n_wheels, 3): rim speeds [m/s] from (ẋ [m/s], ẏ [m/s], θ̇ [rad/s])."""
