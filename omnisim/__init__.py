@@ -5,6 +5,7 @@ Autonomous Systems 57 (2009). ``import omnisim`` registers the Gymnasium environ
 """
 
 from omnisim.errors import (
+    ControllerError,
     GeometryError,
     ModelError,
     ModelNotFoundError,
@@ -18,6 +19,7 @@ from omnisim.vehicle import VehicleGeometry
 __version__ = "0.1.0"
 
 __all__ = [
+    "ControllerError",
     "GeometryError",
     "ModelError",
     "ModelNotFoundError",

@@ -16,6 +16,10 @@ class GeometryError(OmnisimError, ValueError):
     """A vehicle geometry that the kinematic model cannot use (names the parameter and its value)."""
 
 
+class ControllerError(OmnisimError, ValueError):
+    """Controller parameters outside the paper's assumptions (names the parameter and its value)."""
+
+
 class ScenarioError(OmnisimError, ValueError):
     """A scenario file that does not satisfy schema 1 (names the file, the key and the value)."""
 

@@ -98,23 +98,22 @@ class ObstacleField(Protocol):
         ...
 
 
-def _rotation(theta: float) -> np.ndarray:
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s], [s, c]])
-
-
 def _gradient(n: np.ndarray, r: np.ndarray) -> np.ndarray:
     """∂c/∂q from the unit normal n and lever arm r, both (..., 2)."""
-    return np.stack([n[..., 0], n[..., 1], r[..., 0] * n[..., 1] - r[..., 1] * n[..., 0]], axis=-1)
+    grad = np.empty((*n.shape[:-1], 3))
+    grad[..., :2] = n
+    grad[..., 2] = r[..., 0] * n[..., 1] - r[..., 1] * n[..., 0]
+    return grad
 
 
 def segment_circle_distance(
-    sides_world: np.ndarray, centers: np.ndarray, radii: np.ndarray
+    start: np.ndarray, edge: np.ndarray, centers: np.ndarray, radii: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Exact signed distance between segments and circles, vectorised over leading dimensions.
 
     Args:
-        sides_world: segments, shape (..., S, 2, 2) [m] (world frame, [side, endpoint, xy]).
+        start: first endpoints of the segments, shape (..., S, 2) [m] (world frame).
+        edge: segment vectors (second endpoint minus first), shape (..., S, 2) [m].
         centers: circle centres, shape (K, 2) [m].
         radii: circle radii, shape (K,) [m].
 
@@ -122,39 +121,38 @@ def segment_circle_distance(
         distance (..., K, S) [m], nearest point on the segment (..., K, S, 2), unit normal from the circle
         towards that point (..., K, S, 2), nearest point on the circle (..., K, S, 2).
     """
-    a = sides_world[..., None, :, 0, :]  # (..., 1, S, 2)
-    ab = sides_world[..., None, :, 1, :] - a
-    ac = centers[:, None, :] - a  # (..., K, S, 2)
-    t = np.clip(np.sum(ac * ab, axis=-1) / np.sum(ab * ab, axis=-1), 0.0, 1.0)
+    a = start[..., None, :, :]  # (..., 1, S, 2)
+    ab = edge[..., None, :, :]
+    c = centers[:, None, :]  # (K, 1, 2)
+    ac = c - a  # (..., K, S, 2)
+    t = (ac[..., 0] * ab[..., 0] + ac[..., 1] * ab[..., 1]) / (ab[..., 0] ** 2 + ab[..., 1] ** 2)
+    np.clip(t, 0.0, 1.0, out=t)
     p = a + t[..., None] * ab
-    delta = p - centers[:, None, :]
-    norm = np.hypot(delta[..., 0], delta[..., 1])
+    delta = p - c
+    norm = np.sqrt(delta[..., 0] ** 2 + delta[..., 1] ** 2)
     n = delta / np.maximum(norm, 1e-300)[..., None]
-    dist = norm - radii[:, None]
-    o = centers[:, None, :] + radii[:, None, None] * n
-    return dist, p, n, o
+    o = c + radii[:, None, None] * n
+    return norm - radii[:, None], p, n, o
 
 
 def sampled_circle_distance(
-    sides_world: np.ndarray, centers: np.ndarray, radii: np.ndarray, samples: int
+    start: np.ndarray, edge: np.ndarray, centers: np.ndarray, radii: np.ndarray, samples: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The paper's approximation: each side replaced by ``samples`` evenly spaced points, ends included.
 
-    Same shapes and meaning as :func:`segment_circle_distance`; the nearest sample plays the role of p.
+    Same arguments and results as :func:`segment_circle_distance`; the nearest sample plays the role of p.
     """
-    s = np.linspace(0.0, 1.0, samples)
-    a = sides_world[..., :, 0, :]
-    pts = a[..., :, None, :] + s[:, None] * (sides_world[..., :, 1, :] - a)[..., :, None, :]  # (..., S, M, 2)
-    delta = pts[..., None, :, :, :] - centers[:, None, None, :]  # (..., K, S, M, 2)
-    norm = np.hypot(delta[..., 0], delta[..., 1])
-    m = np.argmin(norm, axis=-1)  # (..., K, S)
-    best = np.take_along_axis(norm, m[..., None], axis=-1)[..., 0]
-    p = np.take_along_axis(pts[..., None, :, :, :].repeat(centers.shape[0], axis=-4), m[..., None, None], axis=-2)
-    p = p[..., 0, :]
-    delta_best = p - centers[:, None, :]
-    n = delta_best / np.maximum(best, 1e-300)[..., None]
-    o = centers[:, None, :] + radii[:, None, None] * n
-    return best - radii[:, None], p, n, o
+    frac = np.linspace(0.0, 1.0, samples)[:, None]
+    pts = start[..., :, None, :] + frac * edge[..., :, None, :]  # (..., S, M, 2)
+    pts = pts[..., None, :, :, :]  # (..., 1, S, M, 2)
+    delta = pts - centers[:, None, None, :]  # (..., K, S, M, 2)
+    norm = np.sqrt(delta[..., 0] ** 2 + delta[..., 1] ** 2)
+    m = np.argmin(norm, axis=-1)[..., None]  # (..., K, S, 1)
+    best = np.take_along_axis(norm, m, axis=-1)[..., 0]
+    d_best = np.stack([np.take_along_axis(delta[..., i], m, axis=-1)[..., 0] for i in range(2)], axis=-1)
+    n = d_best / np.maximum(best, 1e-300)[..., None]
+    c = centers[:, None, :]
+    return best - radii[:, None], c + d_best, n, c + radii[:, None, None] * n
 
 
 class CircleField:
@@ -189,7 +187,8 @@ class CircleField:
         self._reach = float(reach)
         self._centers = np.array([o.center for o in self.obstacles], dtype=float).reshape(-1, 2)
         self._radii = np.array([o.radius for o in self.obstacles], dtype=float)
-        self._sides = geometry.sides
+        self._outline = np.asarray(geometry.outline, dtype=float)
+        self._next = np.roll(np.arange(geometry.n_sides), -1)
 
     @property
     def n_constraints(self) -> int:
@@ -199,22 +198,30 @@ class CircleField:
     def reach(self) -> float:
         return self._reach
 
-    def sides_world(self, q: np.ndarray) -> np.ndarray:
-        """Sides in the world frame at pose(s) q (..., 3): shape (..., S, 2, 2) [m]."""
+    def vertices_world(self, q: np.ndarray) -> np.ndarray:
+        """Outline vertices in the world frame at pose(s) q (..., 3): shape (..., S, 2) [m]."""
         q = np.asarray(q, dtype=float)
         c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (..., 2, 2)
-        pts = np.einsum("...ij,skj->...ski", rot, self._sides)
-        return pts + q[..., None, None, :2]
+        x, y = self._outline[:, 0], self._outline[:, 1]
+        out = np.empty((*q.shape[:-1], x.shape[0], 2))
+        out[..., 0] = c[..., None] * x - s[..., None] * y + q[..., None, 0]
+        out[..., 1] = s[..., None] * x + c[..., None] * y + q[..., None, 1]
+        return out
+
+    def sides_world(self, q: np.ndarray) -> np.ndarray:
+        """Sides in the world frame at pose(s) q (..., 3): shape (..., S, 2, 2) [m]."""
+        v = self.vertices_world(q)
+        return np.stack([v, np.roll(v, -1, axis=-2)], axis=-2)
 
     def evaluate_many(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Vectorised over poses q (..., 3): distance (..., N), gradient (..., N, 3), p and o (..., N, 2)."""
         q = np.asarray(q, dtype=float)
-        sides = self.sides_world(q)
+        start = self.vertices_world(q)
+        edge = start[..., self._next, :] - start
         if self.method == "exact":
-            dist, p, n, o = segment_circle_distance(sides, self._centers, self._radii)
+            dist, p, n, o = segment_circle_distance(start, edge, self._centers, self._radii)
         else:
-            dist, p, n, o = sampled_circle_distance(sides, self._centers, self._radii, self.samples_per_side)
+            dist, p, n, o = sampled_circle_distance(start, edge, self._centers, self._radii, self.samples_per_side)
         grad = _gradient(n, p - q[..., None, None, :2])
         lead = q.shape[:-1]
         nn = self.n_constraints

@@ -1,0 +1,427 @@
+"""The paper's control laws, with the errata of ``paper/NOTES.md`` fixed.
+
+Velocity level (the wheels' rim speeds u [m/s] are the controls):
+
+- (7)/(8), constraint-free:   ``u = -u_max f(Jᵀ λ e)``, e = q - q_f, λ = diag(λ1, λ2, λ3) > 0;
+- (10), soft start:           ``u = -ν u_max f(Jᵀ λ e)``, ``ν̇ = -c1 (ν - 1)^α``, ν(0) = 0, α = n'/n'' (odd n' < n'');
+- (11), collision-free:       ``u = -u_max f(Jᵀ (λ e + ∂U/∂q))`` with the exterior penalty (6)
+  ``U = c Σ_j E(c^j)``, ``E(c) = (c - ε)²`` for c ≤ ε, else 0.
+
+One :class:`LyapunovController` implements all three (the penalty and the soft start are optional parts), and
+:class:`AccelerationController` the acceleration-level law of section 3.1. Both see a pose (and for (11) the
+constraints of an obstacle field), nothing of the simulator, so the same object drives the kinematic twin,
+the physics loop and the Gymnasium baseline policy.
+
+Units: λ [1/s] makes ``λ e`` a speed-like quantity, but only the products matter; V_c and U are in the units of
+``λ e²``; c in those units per m²; ε [m]; c1 [1/s].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from omnisim.errors import ControllerError
+from omnisim.kinematics import jacobian, wheel_matrix
+from omnisim.obstacles import Constraints
+from omnisim.vehicle import VehicleGeometry
+
+# --------------------------------------------------------------------------------------------------------------
+# Saturation
+
+
+class Saturation:
+    """A saturating function f meeting the paper's conditions (section 3.1), applied element-wise.
+
+    Conditions: strictly increasing, analytic, ``f(x)·x > 0`` for x ≠ 0, ``|f(x)| ≤ 1``. The default is
+    ``f(x) = 2(1/(1 + e^-x) - 1/2) = tanh(x/2)`` (erratum 1: the printed ``e^x`` gives a decreasing f).
+    """
+
+    name = "tanh(x/2)"
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.tanh(0.5 * np.asarray(x, dtype=float))
+
+    def integral(self, x: np.ndarray) -> np.ndarray:
+        """F(x) = ∫₀ˣ f(s) ds, element-wise; here 2 ln cosh(x/2), evaluated without overflow."""
+        ax = np.abs(np.asarray(x, dtype=float))
+        return ax + 2.0 * np.log1p(np.exp(-ax)) - 2.0 * math.log(2.0)
+
+
+class CallableSaturation(Saturation):
+    """Any user function f: ℝ → [-1, 1] meeting the conditions, checked on a grid when wrapped.
+
+    Raises:
+        ControllerError: when f is not strictly increasing, violates f(x)·x > 0, or leaves [-1, 1] on the grid.
+    """
+
+    _nodes, _weights = np.polynomial.legendre.leggauss(64)
+
+    def __init__(self, f: Callable[[np.ndarray], np.ndarray], name: str | None = None) -> None:
+        self._f = f
+        self.name = name or getattr(f, "__name__", "f")
+        check_saturation(self)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.asarray(self._f(np.asarray(x, dtype=float)), dtype=float)
+
+    def integral(self, x: np.ndarray) -> np.ndarray:
+        """F(x) = ∫₀ˣ f by 64-point Gauss-Legendre quadrature, element-wise."""
+        x = np.asarray(x, dtype=float)
+        s = 0.5 * x[..., None] * (self._nodes + 1.0)
+        return 0.5 * x * np.sum(self._weights * self(s), axis=-1)
+
+
+def check_saturation(f: Callable[[np.ndarray], np.ndarray]) -> None:
+    """Check the paper's conditions on f over [-50, 50] (raises :class:`ControllerError` naming the failure)."""
+    x = np.linspace(-50.0, 50.0, 20001)
+    y = np.asarray(f(x), dtype=float)
+    name = getattr(f, "name", getattr(f, "__name__", repr(f)))
+    if y.shape != x.shape or not np.all(np.isfinite(y)):
+        raise ControllerError(f"saturation {name}: must map arrays element-wise to finite values")
+    if np.any(np.abs(y) > 1.0 + 1e-12):
+        raise ControllerError(f"saturation {name}: |f(x)| <= 1 is violated (max {np.max(np.abs(y)):.6g})")
+    nz = x != 0.0
+    if np.any(y[nz] * x[nz] <= 0.0) or abs(float(np.asarray(f(np.zeros(1)))[0])) > 1e-12:
+        raise ControllerError(
+            f"saturation {name}: f(x)·x > 0 for x != 0 and f(0) = 0 are violated; a decreasing f such as the "
+            "printed 2(1/(1+e^x) - 1/2) drives the vehicle away from the goal (NOTES.md erratum 1)"
+        )
+    dy = np.diff(y)
+    unsaturated = np.abs(y[:-1]) < 1.0 - 1e-9  # where f is flat to machine precision, only require no decrease
+    if np.any(dy < 0.0) or np.any(dy[unsaturated] <= 0.0):
+        raise ControllerError(f"saturation {name}: f must be strictly increasing")
+
+
+TANH = Saturation()
+
+
+def as_saturation(f: Callable[[np.ndarray], np.ndarray] | None) -> Saturation:
+    """The default saturation for None, f itself if it is one, else f wrapped and checked."""
+    if f is None:
+        return TANH
+    if isinstance(f, Saturation):
+        return f
+    return CallableSaturation(f)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Parameters
+
+
+def _positive(name: str, value: float) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ControllerError(f"controller: {name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ControllerError(f"controller: {name} must be a positive finite number, got {value!r}")
+    return v
+
+
+def _vector3(name: str, value: Sequence[float]) -> np.ndarray:
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise ControllerError(f"controller: {name} must be three finite numbers, got {value!r}")
+    return arr
+
+
+@dataclass(frozen=True)
+class Penalty:
+    """The exterior penalty (6): ``U = c Σ_j E(c^j)``, ``E(c) = (c - ε)²`` for c ≤ ε, else 0.
+
+    Attributes:
+        c: penalty strength (> 0), in the units of V per m².
+        epsilon: ε [m], the width of the safety zone; constraint j is active when c^j ≤ ε.
+    """
+
+    c: float
+    epsilon: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "c", _positive("penalty.c", self.c))
+        object.__setattr__(self, "epsilon", _positive("penalty.epsilon", self.epsilon))
+
+    def energy(self, distance: np.ndarray) -> float:
+        """U [units of V] for constraint values c^j [m]."""
+        gap = np.minimum(np.asarray(distance, dtype=float) - self.epsilon, 0.0)
+        return self.c * float(np.sum(gap * gap))
+
+    def gradient(self, constraints: Constraints) -> tuple[np.ndarray, float, int]:
+        """(∂U/∂q (3,), U, N' the number of active constraints) at the given constraints."""
+        gap = constraints.distance - self.epsilon
+        active = gap <= 0.0
+        n_active = int(np.count_nonzero(active))
+        if n_active == 0:
+            return np.zeros(3), 0.0, 0
+        g = gap[active]
+        grad = 2.0 * self.c * (g @ constraints.gradient[active])
+        return grad, self.c * float(g @ g), n_active
+
+
+def penalty_bound(
+    gains: Sequence[float], e0: Sequence[float], epsilon: float, distances0: Sequence[float] = ()
+) -> float:
+    """The bound (14) on c: ``V_c(0) / E(ε/10)`` [units of V per m²].
+
+    With the start outside every safety zone this is ``½⟨λe(0), e(0)⟩ / (0.81 ε²)``. If the start already lies
+    inside a zone, V_c(0) includes c·ΣE(c^j(0)) and the condition ``c E(ε/10) > V(0) + c ΣE(c^j(0))`` gives
+    ``c > V(0) / (E(ε/10) - ΣE(c^j(0)))``, which exists only while the start is farther than ε/10 in penalty.
+
+    Raises:
+        ControllerError: when no c can satisfy (14) for this start.
+    """
+    lam = _vector3("gains", gains)
+    e = _vector3("e0", e0)
+    eps = _positive("epsilon", epsilon)
+    v0 = 0.5 * float(lam @ (e * e))
+    e_tenth = (0.1 * eps - eps) ** 2
+    gap = np.minimum(np.asarray(distances0, dtype=float) - eps, 0.0)
+    room = e_tenth - float(np.sum(gap * gap))
+    if room <= 0:
+        raise ControllerError(
+            f"penalty c=auto: the start is already as deep in the safety zones as ε/10 (ε={eps}); (14) has no solution"
+        )
+    return v0 / room
+
+
+def auto_penalty(
+    gains: Sequence[float], e0: Sequence[float], epsilon: float, distances0: Sequence[float] = ()
+) -> float:
+    """The smallest integer c strictly above the bound (14) (the paper's c = 312 for simulation 5)."""
+    return float(math.floor(penalty_bound(gains, e0, epsilon, distances0)) + 1)
+
+
+def odd_power(x: np.ndarray | float, numerator: int, denominator: int) -> np.ndarray:
+    """The real power x^(n'/n'') for odd n', n'': sign(x)·|x|^(n'/n'') (the real odd root for x < 0)."""
+    x = np.asarray(x, dtype=float)
+    return np.sign(x) * np.abs(x) ** (numerator / denominator)
+
+
+@dataclass(frozen=True)
+class SoftStart:
+    """The soft start of law (10): a terminal attractor ``ν̇ = -c1 (ν - 1)^α`` from ν(0) = 0.
+
+    With ω = ν - 1 < 0 the equation reads ``d|ω|/dt = -c1 |ω|^α``, whose solution
+    ``|ω|^(1-α) = 1 - (1 - α) c1 t`` reaches 0 at the finite time ``t* = 1 / (c1 (1 - α))`` (α < 1), after which
+    ν = 1 for ever.
+
+    Attributes:
+        c1: gain [1/s], > 0.
+        alpha: (n', n''), odd natural numbers with n' < n''.
+    """
+
+    c1: float
+    alpha: tuple[int, int] = (1, 3)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "c1", _positive("soft_start.c1", self.c1))
+        try:
+            num, den = (int(a) for a in self.alpha)
+            ok = [num, den] == list(self.alpha)
+        except (TypeError, ValueError):
+            ok = False
+        if not ok or num < 1 or den < 1 or num % 2 == 0 or den % 2 == 0 or num >= den:
+            raise ControllerError(
+                f"controller: soft_start.alpha must be two odd natural numbers n' < n'', got {self.alpha!r}"
+            )
+        object.__setattr__(self, "alpha", (num, den))
+
+    @property
+    def exponent(self) -> float:
+        """α = n'/n''."""
+        return self.alpha[0] / self.alpha[1]
+
+    @property
+    def settle_time(self) -> float:
+        """t* = 1 / (c1 (1 - α)) [s], when ν reaches 1."""
+        return 1.0 / (self.c1 * (1.0 - self.exponent))
+
+    def nu(self, t: float) -> float:
+        """ν(t), the closed-form solution of the terminal attractor (t [s])."""
+        if t <= 0.0:
+            return 0.0
+        base = 1.0 - (1.0 - self.exponent) * self.c1 * t
+        if base <= 0.0:
+            return 1.0
+        return 1.0 - base ** (1.0 / (1.0 - self.exponent))
+
+    def rate(self, nu: float) -> float:
+        """ν̇ = -c1 (ν - 1)^α at ν (the right-hand side the closed form solves)."""
+        return float(-self.c1 * odd_power(nu - 1.0, *self.alpha))
+
+
+# --------------------------------------------------------------------------------------------------------------
+# The velocity-level laws (7), (8), (10), (11)
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """What a law returns at one instant.
+
+    Attributes:
+        u: rim speeds [m/s], shape (n_wheels,), within ±u_max.
+        s: the argument of f, ``Jᵀ(λe + ∂U/∂q)``, shape (n_wheels,).
+        e: the pose error q - q_f, shape (3,) [m, m, rad].
+        V: V_c = ½⟨λe, e⟩ + U, the Lyapunov function (13) (V of Theorem 1 without obstacles).
+        U: the penalty (6) (0 without a penalty).
+        n_active: N', the number of active constraints (c^j ≤ ε).
+        nu: ν, the soft-start factor (1 without a soft start).
+        grad_U: ∂U/∂q, shape (3,).
+    """
+
+    u: np.ndarray
+    s: np.ndarray
+    e: np.ndarray
+    V: float
+    U: float
+    n_active: int
+    nu: float
+    grad_U: np.ndarray
+
+
+@dataclass(frozen=True)
+class LyapunovController:
+    """Laws (7)/(8), (10) and (11) for a platform of any number of wheels (J is K for four or more).
+
+    Attributes:
+        geometry: the platform (its mounting angles and d; the rolling radius plays no part in rim speeds).
+        goal: q_f = (x [m], y [m], θ [rad]).
+        u_max: the bound on every rim speed [m/s] (the paper's u_max, 1.5).
+        gains: (λ1, λ2, λ3) > 0.
+        penalty: the exterior penalty of (11); None gives (7)/(8).
+        soft_start: the terminal attractor of (10); None gives ν ≡ 1.
+        saturation: f; any callable meeting the paper's conditions (checked), default tanh(x/2).
+    """
+
+    geometry: VehicleGeometry
+    goal: Sequence[float]
+    u_max: float
+    gains: Sequence[float]
+    penalty: Penalty | None = None
+    soft_start: SoftStart | None = None
+    saturation: Callable[[np.ndarray], np.ndarray] | None = None
+    _goal: np.ndarray = field(init=False, repr=False, compare=False)
+    _lam: np.ndarray = field(init=False, repr=False, compare=False)
+    _f: Saturation = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "u_max", _positive("u_max", self.u_max))
+        lam = _vector3("gains", self.gains)
+        if np.any(lam <= 0):
+            raise ControllerError(f"controller: gains must all be > 0, got {list(self.gains)!r}")
+        object.__setattr__(self, "_lam", lam)
+        object.__setattr__(self, "_goal", _vector3("goal", self.goal))
+        object.__setattr__(self, "_f", as_saturation(self.saturation))
+
+    @property
+    def f(self) -> Saturation:
+        """The saturation in use."""
+        return self._f
+
+    def error(self, q: np.ndarray) -> np.ndarray:
+        """e = q - q_f, with the heading as a real number (no wrapping, as in the paper)."""
+        return np.asarray(q, dtype=float) - self._goal
+
+    def nu(self, t: float) -> float:
+        """The soft-start factor ν(t) (1 without a soft start)."""
+        return 1.0 if self.soft_start is None else self.soft_start.nu(t)
+
+    def __call__(self, q: np.ndarray, t: float = 0.0, constraints: Constraints | None = None) -> ControlOutput:
+        """The control at pose q (x [m], y [m], θ [rad]) and time t [s] given the constraints at q."""
+        e = self.error(q)
+        lam_e = self._lam * e
+        v = 0.5 * float(lam_e @ e)
+        if self.penalty is not None and constraints is not None and constraints.n:
+            grad_u, pen, n_active = self.penalty.gradient(constraints)
+        else:
+            grad_u, pen, n_active = np.zeros(3), 0.0, 0
+        s = jacobian(self.geometry, float(q[2])).T @ (lam_e + grad_u)
+        nu = self.nu(t)
+        u = -nu * self.u_max * self._f(s)
+        return ControlOutput(u, s, e, v + pen, pen, n_active, nu, grad_u)
+
+    def lyapunov(self, q: np.ndarray, constraints: Constraints | None = None) -> tuple[float, float]:
+        """(V_c, U) at pose q, (13)."""
+        e = self.error(q)
+        pen = self.penalty.energy(constraints.distance) if self.penalty and constraints and constraints.n else 0.0
+        return 0.5 * float((self._lam * e) @ e) + pen, pen
+
+
+# --------------------------------------------------------------------------------------------------------------
+# The acceleration-level law of section 3.1
+
+_SKEW = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class AccelerationOutput:
+    """What the acceleration law returns at one instant.
+
+    Attributes:
+        a: wheel rim accelerations [m/s²], shape (n_wheels,).
+        e: pose error (3,); edot: its rate (3,) [m/s, m/s, rad/s].
+        V: V' = Σ ∫₀^eᵢ f(λ1ᵢ s) ds + ½⟨λ2 ė, ė⟩, the Lyapunov function of section 3.1.
+        g: the drift J̇ u (3,).
+    """
+
+    a: np.ndarray
+    e: np.ndarray
+    edot: np.ndarray
+    V: float
+    g: np.ndarray
+
+
+@dataclass(frozen=True)
+class AccelerationController:
+    """``a = -J⁻¹(λ2⁻¹ f(λ1 e) + f(λ2 ė) + g)`` (section 3.1), with ë = J a + g and g = J̇ u.
+
+    J⁻¹ is W(q) (for four or more wheels W is a left inverse of K, K W = I, so the same formula holds).
+    Here J(θ) = R(θ) J(0), so g = J̇ u = θ̇ Ṙ Rᵀ q̇ = θ̇ (-ẏ, ẋ, 0). The closed loop is then
+    ``ë = -λ2⁻¹ f(λ1 e) - f(λ2 ė)`` and ``V̇' = -⟨λ2 ė, f(λ2 ė)⟩ ≤ 0``.
+
+    Attributes:
+        geometry: the platform.
+        goal: q_f (3,).
+        gains1: λ1 (3,) > 0 [1/m, 1/m, 1/rad]-like; gains2: λ2 (3,) > 0.
+        saturation: f, as for :class:`LyapunovController`.
+    """
+
+    geometry: VehicleGeometry
+    goal: Sequence[float]
+    gains1: Sequence[float]
+    gains2: Sequence[float]
+    saturation: Callable[[np.ndarray], np.ndarray] | None = None
+    _goal: np.ndarray = field(init=False, repr=False, compare=False)
+    _l1: np.ndarray = field(init=False, repr=False, compare=False)
+    _l2: np.ndarray = field(init=False, repr=False, compare=False)
+    _f: Saturation = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("gains1", "gains2"):
+            lam = _vector3(name, getattr(self, name))
+            if np.any(lam <= 0):
+                raise ControllerError(f"controller: {name} must all be > 0, got {list(getattr(self, name))!r}")
+            object.__setattr__(self, "_l1" if name == "gains1" else "_l2", lam)
+        object.__setattr__(self, "_goal", _vector3("goal", self.goal))
+        object.__setattr__(self, "_f", as_saturation(self.saturation))
+
+    def __call__(self, q: np.ndarray, qdot: np.ndarray) -> AccelerationOutput:
+        """Wheel accelerations at pose q and pose rate q̇ (world frame)."""
+        q = np.asarray(q, dtype=float)
+        qdot = np.asarray(qdot, dtype=float)
+        e = q - self._goal
+        g = qdot[2] * (_SKEW @ qdot)
+        desired = -(self._f(self._l1 * e) / self._l2 + self._f(self._l2 * qdot))  # ë wanted
+        a = wheel_matrix(self.geometry, float(q[2])) @ (desired - g)
+        return AccelerationOutput(a, e, qdot, self.lyapunov(q, qdot), g)
+
+    def lyapunov(self, q: np.ndarray, qdot: np.ndarray) -> float:
+        """V' at (q, q̇)."""
+        e = np.asarray(q, dtype=float) - self._goal
+        qdot = np.asarray(qdot, dtype=float)
+        potential = float(np.sum(self._f.integral(self._l1 * e) / self._l1))
+        return potential + 0.5 * float((self._l2 * qdot) @ qdot)

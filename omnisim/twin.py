@@ -1,0 +1,177 @@
+"""The ideal kinematic twin: the paper's closed loop ``q̇ = J(q) u(q, t)`` integrated accurately.
+
+Method: the explicit Runge-Kutta pair of Dormand and Prince of order 8(5,3) (scipy's ``DOP853``) with adaptive
+steps, relative tolerance 1e-9 and absolute tolerance 1e-11 by default, sampled through its dense output at
+the control instants ``k / rate``. The right-hand side is continuous but only piecewise smooth (the penalty's
+second derivative jumps when a constraint becomes active; the sampled sides switch their nearest point), which
+the error control handles by shortening the steps there. ``tests/test_twin.py`` shows that tightening the
+tolerances 1000-fold (the error of an order-8 method then corresponds to steps more than halved) changes
+the time to the goal by far less than 0.1 %.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from omnisim.control import AccelerationController, LyapunovController
+from omnisim.kinematics import jacobian
+from omnisim.obstacles import CircleField, Constraints, ObstacleField
+from omnisim.trace import Trace
+
+
+def sample_times(duration: float, rate: float) -> np.ndarray:
+    """The control instants 0, 1/rate, ..., up to ``duration`` [s] inclusive (rate [Hz])."""
+    n = math.floor(duration * rate + 1e-9)
+    return np.arange(n + 1) / rate
+
+
+def _constraints(field: ObstacleField | None, q: np.ndarray) -> Constraints | None:
+    return None if field is None else field.evaluate(q)
+
+
+def simulate_twin(
+    controller: LyapunovController,
+    q0: np.ndarray,
+    duration: float,
+    field: ObstacleField | None = None,
+    rate: float = 100.0,
+    rtol: float = 1e-9,
+    atol: float = 1e-11,
+    clearance_field: CircleField | None = None,
+) -> Trace:
+    """Integrate the closed loop from q0 for ``duration`` [s] and sample it at ``rate`` [Hz].
+
+    Args:
+        controller: the law; its ``penalty`` (if any) acts on ``field``'s constraints.
+        q0: start pose (x [m], y [m], θ [rad]).
+        duration: simulated time [s].
+        field: the obstacle field the controller sees (None: free space).
+        rate: sampling rate [Hz] of the returned trace.
+        rtol, atol: the integrator's tolerances.
+        clearance_field: exact field for the ``clearance`` column (default: ``field`` if it is an exact
+            :class:`CircleField`, else an exact one built from it).
+
+    Returns:
+        A kinematic :class:`Trace`; ``info`` holds the integrator's statistics.
+    """
+    geometry = controller.geometry
+
+    def rhs(t: float, q: np.ndarray) -> np.ndarray:
+        out = controller(q, t, _constraints(field, q))
+        return jacobian(geometry, float(q[2])) @ out.u
+
+    times = sample_times(duration, rate)
+    sol = solve_ivp(
+        rhs, (0.0, float(times[-1])), np.asarray(q0, dtype=float), method="DOP853", t_eval=times, rtol=rtol, atol=atol
+    )
+    if not sol.success:
+        raise RuntimeError(f"kinematic twin: integration failed: {sol.message}")
+    q = sol.y.T.copy()
+    trace = _diagnose(controller, times, q, field, clearance_field)
+    trace.info.update({"integrator": "DOP853", "rtol": rtol, "atol": atol, "rhs_evaluations": int(sol.nfev)})
+    return trace
+
+
+def _diagnose(
+    controller: LyapunovController,
+    times: np.ndarray,
+    q: np.ndarray,
+    field: ObstacleField | None,
+    clearance_field: CircleField | None,
+) -> Trace:
+    """The controller's outputs and the constraints at every sample of a twin solution."""
+    geometry = controller.geometry
+    n_samples, n_wheels = times.shape[0], geometry.n_wheels
+    n_con = 0 if field is None else field.n_constraints
+    u = np.zeros((n_samples, n_wheels))
+    s = np.zeros((n_samples, n_wheels))
+    qdot = np.zeros((n_samples, 3))
+    v = np.zeros(n_samples)
+    pen = np.zeros(n_samples)
+    n_active = np.zeros(n_samples, dtype=np.int64)
+    nu = np.zeros(n_samples)
+    dist = np.full((n_samples, n_con), math.inf)
+    pp = np.full((n_samples, n_con, 2), math.nan)
+    op = np.full((n_samples, n_con, 2), math.nan)
+    for k in range(n_samples):
+        con = _constraints(field, q[k])
+        out = controller(q[k], float(times[k]), con)
+        u[k], s[k], v[k], pen[k], n_active[k], nu[k] = out.u, out.s, out.V, out.U, out.n_active, out.nu
+        qdot[k] = jacobian(geometry, float(q[k, 2])) @ out.u
+        if con is not None and con.n:
+            dist[k], pp[k], op[k] = con.distance, con.platform_point, con.obstacle_point
+    clearance = exact_clearance(q, field, clearance_field)
+    return Trace(
+        mode="kinematic",
+        goal=np.asarray(controller.goal, dtype=float),
+        u_max=controller.u_max,
+        t=times,
+        q=q,
+        qdot=qdot,
+        u=u,
+        s=s,
+        V=v,
+        U=pen,
+        n_active=n_active,
+        nu=nu,
+        distance=dist,
+        platform_point=pp,
+        obstacle_point=op,
+        clearance=clearance,
+        contact=np.nan_to_num(clearance, nan=math.inf) < 0.0,
+    )
+
+
+def exact_clearance(
+    q: np.ndarray, field: ObstacleField | None, clearance_field: CircleField | None = None
+) -> np.ndarray:
+    """The exact smallest side-obstacle distance at each pose (T, 3) -> (T,) [m]; NaN without obstacles."""
+    exact = clearance_field
+    if exact is None and isinstance(field, CircleField):
+        is_exact = field.method == "exact" and math.isinf(field.reach)
+        exact = field if is_exact else CircleField(field.geometry, field.obstacles)
+    if exact is None or not exact.obstacles:
+        return np.full(q.shape[0], math.nan)
+    dist = exact.evaluate_many(q)[0]
+    return np.min(dist, axis=-1)
+
+
+def simulate_twin_acceleration(
+    controller: AccelerationController,
+    q0: np.ndarray,
+    duration: float,
+    u0: np.ndarray | None = None,
+    rate: float = 100.0,
+    rtol: float = 1e-9,
+    atol: float = 1e-11,
+) -> dict[str, np.ndarray]:
+    """Integrate the acceleration-level loop: state (q, u) with ``q̇ = J(q) u`` and ``u̇ = a(q, J(q) u)``.
+
+    Returns the sampled columns ``t`` (T,) [s], ``q`` (T, 3), ``u`` (T, n) [m/s], ``a`` (T, n) [m/s²],
+    ``V`` (T,) (the Lyapunov function V').
+    """
+    geometry = controller.geometry
+    n = geometry.n_wheels
+    u_start = np.zeros(n) if u0 is None else np.asarray(u0, dtype=float)
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        q, u = y[:3], y[3:]
+        qdot = jacobian(geometry, float(q[2])) @ u
+        return np.concatenate([qdot, controller(q, qdot).a])
+
+    times = sample_times(duration, rate)
+    y0 = np.concatenate([np.asarray(q0, dtype=float), u_start])
+    sol = solve_ivp(rhs, (0.0, float(times[-1])), y0, method="DOP853", t_eval=times, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"kinematic twin: integration failed: {sol.message}")
+    y = sol.y.T
+    q, u = y[:, :3], y[:, 3:]
+    a = np.zeros_like(u)
+    v = np.zeros(times.shape[0])
+    for k in range(times.shape[0]):
+        out = controller(q[k], jacobian(geometry, float(q[k, 2])) @ u[k])
+        a[k], v[k] = out.a, out.V
+    return {"t": times, "q": q, "u": u, "a": a, "V": v}
