@@ -20,6 +20,7 @@ wheel turn of the largest support perpendicular to the axle), the outline from t
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,6 +67,11 @@ class ModelPaths:
     def __post_init__(self) -> None:
         if not self.vehicle.is_absolute():
             raise ModelError(f"model {self.name}: the vehicle path must be absolute, got {self.vehicle}")
+
+    @property
+    def label(self) -> str:
+        """The model's name and file, for messages."""
+        return f"{self.name} ({self.vehicle})"
 
     def scene_xml(self) -> str:
         """The scene template's XML with its (single) ``<include>`` pointed at this vehicle file."""
@@ -132,7 +138,7 @@ def load_model(model: str | Path) -> tuple[ModelPaths, mujoco.MjModel]:
     """Resolve, compile (in the scene template) and validate a platform; returns its paths and compiled model."""
     paths = resolve_model(model)
     compiled = compile_spec(load_spec(paths), paths)
-    validate_model(compiled, paths.name)
+    validate_model(compiled, paths.label)
     return paths, compiled
 
 
@@ -177,8 +183,18 @@ def validate_model(model: mujoco.MjModel, label: str) -> None:
     elif model.jnt_type[root] != mujoco.mjtJoint.mjJNT_FREE or model.jnt_bodyid[root] != chassis:
         problems.append("joint 'root' must be the free joint of body 'chassis'")
     n = count_wheels(model)
-    if n < 3:
-        problems.append(f"bodies 'wheel1'..'wheelN' with N >= 3 (found {n})")
+    numbered = sorted(
+        int(nm[5:])
+        for nm in (mujoco.mj_id2name(model, obj.mjOBJ_BODY, b) or "" for b in range(model.nbody))
+        if re.fullmatch(r"wheel[1-9][0-9]*", nm)
+    )
+    if n < 3 or (numbered and numbered[-1] != n):
+        found = ", ".join(f"wheel{i}" for i in numbered) or "none"
+        wanted = max(3, numbered[-1] if numbered else 3)
+        gaps = [f"'wheel{i}'" for i in range(1, wanted + 1) if i not in numbered]
+        problems.append(
+            f"wheel bodies {', '.join(gaps)} (needs wheel1..wheelN, N >= 3, numbered without gaps; found: {found})"
+        )
     for i in range(1, n + 1):
         name = f"wheel{i}"
         j = _id(model, obj.mjOBJ_JOINT, name)

@@ -115,15 +115,15 @@ class World:
         spec.option.timestep = float(timestep)
         chassis = spec.body("chassis")
         if chassis is None:
-            raise ModelError(f"model {self.paths.name} ({self.paths.vehicle}): missing or wrong: body 'chassis'")
+            raise ModelError(f"model {self.paths.label}: missing or wrong: body 'chassis'")
         chassis.pos = [q0[0], q0[1], chassis.pos[2]]
         chassis.quat = [math.cos(q0[2] / 2), 0.0, 0.0, math.sin(q0[2] / 2)]
         self._add_obstacles(spec)
         self.spec = spec
         self.model: mujoco.MjModel = compile_spec(spec, self.paths)
-        validate_model(self.model, self.paths.name)
+        validate_model(self.model, self.paths.label)
         self.data = mujoco.MjData(self.model)
-        self.geometry: VehicleGeometry = geometry_from_model(self.model, self.paths.name)
+        self.geometry: VehicleGeometry = geometry_from_model(self.model, self.paths.name)  # validated above
         self._bind_ids()
         self.reset()
 

@@ -1,0 +1,266 @@
+"""The open-loop fidelity check of a platform model: commanded versus measured body twist.
+
+For each test motion, the wheels are commanded the constant rim speeds u = W(0) ξ of a body twist
+ξ = (v_x [m/s], v_y [m/s], ω [rad/s]) (ω_i = u_i / r at the velocity actuators), the platform settles for
+``settle`` seconds, and the body twist is then measured over ``duration`` seconds: the mean of the SE(2)
+logarithms of the pose increments over intervals of ``sample_steps`` steps, each expressed in the body frame at the
+start of its interval. The kinematic model predicts ξ = J(q) u in the body frame (the commanded twist itself).
+
+Errors, relative to the motion's characteristic speed s = max(|v|, d |ω|) [m/s] of the command:
+
+- speed error: ``| |v_meas| - |v_cmd| | / s`` (for the pure spin, the translation drift ``|v_meas| / s``);
+- direction error: the angle between v_meas and v_cmd [rad] (motions that translate);
+- spin error: ``d |ω_meas - ω_cmd| / s``.
+
+A motion passes when each of its errors is within the tolerance (the direction error read in radians).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from omnisim.errors import GeometryError, SimulationError
+from omnisim.vehicle import VehicleGeometry
+from omnisim.world import World
+
+DEFAULT_TOLERANCE = 0.03
+DEFAULT_SETTLE = 1.0  # [s]
+DEFAULT_DURATION = 2.0  # [s]
+SAMPLE_STEPS = 10  # steps per measured pose increment
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A test motion: a constant commanded body twist.
+
+    Attributes:
+        name: a label for the table.
+        twist: (v_x [m/s], v_y [m/s], ω [rad/s]) in the body frame.
+    """
+
+    name: str
+    twist: tuple[float, float, float]
+
+    def __post_init__(self) -> None:
+        tw = tuple(float(v) for v in self.twist)
+        if len(tw) != 3 or not all(math.isfinite(v) for v in tw) or not any(tw):
+            raise GeometryError(f"check-model: motion {self.name!r} needs a finite, nonzero twist, got {self.twist!r}")
+        object.__setattr__(self, "twist", tw)
+
+
+@dataclass(frozen=True)
+class MotionResult:
+    """One motion's outcome. Twists are (v_x [m/s], v_y [m/s], ω [rad/s]) in the body frame."""
+
+    name: str
+    commanded: tuple[float, float, float]
+    measured: tuple[float, float, float]
+    rim_speeds: tuple[float, ...]
+    speed_error: float
+    direction_error: float | None
+    spin_error: float
+    passed: bool
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """The outcome of :func:`check_model`."""
+
+    model: str
+    vehicle: str
+    n_wheels: int
+    d: float
+    wheel_radius: float
+    assumed_wheel_radius: float
+    tolerance: float
+    settle: float
+    duration: float
+    timestep: float
+    results: tuple[MotionResult, ...]
+
+    @property
+    def passed(self) -> bool:
+        """Every motion within the tolerance."""
+        return all(r.passed for r in self.results)
+
+    def worst(self) -> dict[str, float]:
+        """The largest error of each kind over the motions."""
+        return {
+            "speed_error": max(r.speed_error for r in self.results),
+            "direction_error": max((r.direction_error or 0.0) for r in self.results),
+            "spin_error": max(r.spin_error for r in self.results),
+        }
+
+    def to_dict(self) -> dict:
+        """A JSON-ready dictionary (``schema`` 1)."""
+        out = {"schema": 1, **asdict(self), "passed": self.passed, "worst": self.worst()}
+        out["results"] = [asdict(r) for r in self.results]
+        return out
+
+    def table(self) -> str:
+        """The report as a fixed-width text table."""
+        lines = [
+            f"check-model {self.model} ({self.vehicle}): {self.n_wheels} wheels, d = {self.d:.4f} m, "
+            f"r = {self.wheel_radius:.5f} m"
+            + (
+                f" (commands assume r = {self.assumed_wheel_radius:.5f} m)"
+                if self.assumed_wheel_radius != self.wheel_radius
+                else ""
+            ),
+            f"settle {self.settle:g} s, measure {self.duration:g} s, timestep {self.timestep:g} s; tolerance "
+            f"{100 * self.tolerance:.1f}% (direction {self.tolerance:.3f} rad = {math.degrees(self.tolerance):.2f}°)",
+            "",
+            f"{'motion':<16} {'commanded vx vy ω':>24} {'measured vx vy ω':>24} "
+            f"{'speed':>7} {'dir°':>6} {'spin':>7}  ok",
+        ]
+        for r in self.results:
+            c = " ".join(f"{v:7.3f}" for v in r.commanded)
+            m = " ".join(f"{v:7.3f}" for v in r.measured)
+            dirs = "     -" if r.direction_error is None else f"{math.degrees(r.direction_error):6.2f}"
+            lines.append(
+                f"{r.name:<16} {c:>24} {m:>24} {100 * r.speed_error:6.2f}% {dirs} {100 * r.spin_error:6.2f}%  "
+                f"{'yes' if r.passed else 'NO'}"
+            )
+        w = self.worst()
+        lines += [
+            "",
+            f"worst: speed {100 * w['speed_error']:.2f}%, direction {math.degrees(w['direction_error']):.2f}° "
+            f"({w['direction_error']:.4f} rad), spin {100 * w['spin_error']:.2f}%: "
+            + ("PASS" if self.passed else "FAIL"),
+        ]
+        return "\n".join(lines)
+
+
+def standard_motions(geometry: VehicleGeometry) -> tuple[Motion, ...]:
+    """Translations in 8 directions at 0.5 and 1.0 m/s, a pure spin of 1 m/s at the wheels, two combined twists."""
+    motions = []
+    for speed in (0.5, 1.0):
+        for k in range(8):
+            a = k * math.pi / 4
+            motions.append(Motion(f"trans {speed:.1f}@{45 * k:3d}°", (speed * math.cos(a), speed * math.sin(a), 0.0)))
+    d = geometry.d
+    motions += [
+        Motion("spin", (0.0, 0.0, 1.0 / d)),
+        Motion("arc left", (0.6, 0.2, 0.5 / d)),
+        Motion("arc right", (-0.3, 0.5, -0.6 / d)),
+    ]
+    return tuple(motions)
+
+
+def _se2_log_increments(poses: np.ndarray, dt: float) -> np.ndarray:
+    """Mean body twist from poses (K+1, 3) sampled every dt [s]: the mean of the SE(2) logs of the increments."""
+    dth = np.diff(poses[:, 2])
+    dp = np.diff(poses[:, :2], axis=0)
+    c, s = np.cos(poses[:-1, 2]), np.sin(poses[:-1, 2])
+    bx = c * dp[:, 0] + s * dp[:, 1]
+    by = -s * dp[:, 0] + c * dp[:, 1]
+    small = np.abs(dth) < 1e-9
+    safe = np.where(small, 1.0, dth)
+    a = np.where(small, 1.0, np.sin(safe) / safe)  # V = [[a, -b], [b, a]]
+    b = np.where(small, 0.0, (1.0 - np.cos(safe)) / safe)
+    det = a * a + b * b
+    vx = (a * bx + b * by) / det
+    vy = (-b * bx + a * by) / det
+    return np.array([np.mean(vx), np.mean(vy), np.mean(dth)]) / dt
+
+
+def _evaluate(motion: Motion, measured: np.ndarray, u: np.ndarray, d: float, tolerance: float) -> MotionResult:
+    cmd = np.asarray(motion.twist)
+    v_cmd, v_meas = cmd[:2], measured[:2]
+    s = max(float(np.hypot(*v_cmd)), d * abs(cmd[2]))
+    speed_c, speed_m = float(np.hypot(*v_cmd)), float(np.hypot(*v_meas))
+    speed_error = abs(speed_m - speed_c) / s
+    if speed_c > 1e-9:
+        cross = v_cmd[0] * v_meas[1] - v_cmd[1] * v_meas[0]
+        direction_error: float | None = abs(math.atan2(cross, float(v_cmd @ v_meas)))
+    else:
+        direction_error = None
+    spin_error = d * abs(measured[2] - cmd[2]) / s
+    passed = speed_error <= tolerance and spin_error <= tolerance and (direction_error or 0.0) <= tolerance
+    return MotionResult(
+        motion.name,
+        tuple(float(v) for v in cmd),
+        tuple(float(v) for v in measured),
+        tuple(float(v) for v in u),
+        float(speed_error),
+        None if direction_error is None else float(direction_error),
+        float(spin_error),
+        bool(passed),
+    )
+
+
+def check_model(
+    model: str | Path = "omni3",
+    tolerance: float = DEFAULT_TOLERANCE,
+    settle: float = DEFAULT_SETTLE,
+    duration: float = DEFAULT_DURATION,
+    timestep: float = 0.002,
+    motions: tuple[Motion, ...] | None = None,
+    wheel_radius: float | None = None,
+) -> CheckReport:
+    """Run the open-loop fidelity check of a platform model.
+
+    Args:
+        model: ``"omni3"``, ``"omni4"`` or a path to a vehicle MJCF file.
+        tolerance: the largest acceptable error (relative, and radians for the direction).
+        settle: time to let the transient die out before measuring [s].
+        duration: measurement window [s].
+        timestep: physics step [s].
+        motions: the test motions (default :func:`standard_motions`).
+        wheel_radius: the rolling radius the commands assume [m] (ω = u / r); default the model's own. A wrong
+            value makes the check fail: that is how the check itself is tested.
+
+    Raises:
+        ModelError: a missing or broken model. SimulationError: NaN or MuJoCo warnings during a motion.
+    """
+    for name, value in (("tolerance", tolerance), ("duration", duration), ("timestep", timestep)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise GeometryError(f"check-model: {name} must be a positive finite number, got {value!r}")
+    if not (isinstance(settle, int | float) and math.isfinite(settle) and settle >= 0):
+        raise GeometryError(f"check-model: settle must be a finite number >= 0 [s], got {settle!r}")
+    world = World(model, timestep=timestep)
+    geometry = world.geometry
+    r_true = geometry.wheel_radius
+    r_cmd = r_true if wheel_radius is None else float(wheel_radius)
+    if not (math.isfinite(r_cmd) and r_cmd > 0):
+        raise GeometryError(f"check-model: wheel_radius must be a positive finite number [m], got {wheel_radius!r}")
+    motions = standard_motions(geometry) if motions is None else tuple(motions)
+    w_body = geometry.wheel_matrix_body()
+    n_settle = max(0, round(settle / timestep))
+    n_samples = max(1, round(duration / (timestep * SAMPLE_STEPS)))
+    results = []
+    for motion in motions:
+        world.reset()
+        u = w_body @ np.asarray(motion.twist)
+        world.set_rim_speeds(u * (r_true / r_cmd))  # ω = u / r_cmd
+        world.step(n_settle)
+        poses = np.empty((n_samples + 1, 3))
+        poses[0] = world.pose()
+        for k in range(1, n_samples + 1):
+            world.step(SAMPLE_STEPS)
+            poses[k] = world.pose()
+        warnings = {k: v for k, v in world.warnings().items() if v}
+        if warnings or not np.all(np.isfinite(world.data.qpos)):
+            raise SimulationError(
+                f"model {world.paths.name} ({world.paths.vehicle}): unstable during motion {motion.name!r}: "
+                f"MuJoCo warnings {warnings or 'none'}, finite state: {bool(np.all(np.isfinite(world.data.qpos)))}"
+            )
+        measured = _se2_log_increments(poses, timestep * SAMPLE_STEPS)
+        results.append(_evaluate(motion, measured, u, geometry.d, tolerance))
+    return CheckReport(
+        model=world.paths.name,
+        vehicle=str(world.paths.vehicle),
+        n_wheels=geometry.n_wheels,
+        d=geometry.d,
+        wheel_radius=r_true,
+        assumed_wheel_radius=r_cmd,
+        tolerance=float(tolerance),
+        settle=float(settle),
+        duration=float(duration),
+        timestep=float(timestep),
+        results=tuple(results),
+    )
