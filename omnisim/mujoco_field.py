@@ -26,10 +26,12 @@ import mujoco
 import numpy as np
 
 from omnisim.errors import GeometryError
+from omnisim.model import side_segments
 from omnisim.obstacles import Constraints
 from omnisim.world import World
 
 _SAME_POSE = 1e-9  # [m], [rad]: q is the simulated pose
+_TILT_MARGIN = 0.01  # [m]: how far a tilted or bouncing chassis' sides may lie from their upright projection
 
 
 class MujocoObstacleField:
@@ -53,27 +55,34 @@ class MujocoObstacleField:
         self._obstacles = [int(g) for g in world.obstacle_geoms]
         self._h = np.asarray(world.side_radius, dtype=float)
         self._n_sides = len(self._sides)
-        # bounding circles for the pre-filter: a side's half-length plus its radius, an obstacle's radius
-        self._side_reach = np.array([m.geom_size[g, 1] + m.geom_size[g, 0] for g in self._sides])
-        self._obs_xy = np.array([c.center for c in world.obstacles], dtype=float).reshape(-1, 2)
-        self._obs_r = np.array([c.radius for c in world.obstacles], dtype=float)
+        self._half = [float(m.geom_size[g, 1]) for g in self._sides]  # half-lengths of the side geoms [m]
+        self._h_list = self._h.tolist()
+        self._obs_list = [(float(c.center[0]), float(c.center[1]), float(c.radius)) for c in world.obstacles]
         self._qadr = int(m.joint("root").qposadr[0])
         self._qpos = world.data.qpos  # views, valid for the life of the data
         self._sqpos = self._scratch.qpos
         self._gxpos = self._scratch.geom_xpos
+        self._gxmat = self._scratch.geom_xmat
         s0 = self._sides[0] if self._sides else 0
-        self._side_slice = slice(s0, s0 + self._n_sides) if self._sides == list(range(s0, s0 + self._n_sides)) else None
-        self._side_ids = np.asarray(self._sides, dtype=np.int64)
-        # per obstacle: (x, y, radius), per side: its bounding radius, for the pure-Python pre-filter
-        self._obs_list = [
-            (float(x), float(y), float(r))
-            for (x, y), r in zip(self._obs_xy.tolist(), self._obs_r.tolist(), strict=True)
-        ]
-        self._side_reach_list = self._side_reach.tolist()
-        self._h_list = self._h.tolist()
+        contiguous = self._sides == list(range(s0, s0 + self._n_sides))
+        self._side_index = slice(s0, s0 + self._n_sides) if contiguous else np.asarray(self._sides, dtype=np.int64)
         n = self.n_constraints
         self._inf = np.full(n, math.inf)
         self._nan2 = np.full((n, 2), math.nan)
+        # per obstacle, the centre distance beyond which no side can be within reach: radius + the outline's
+        # circumradius + the side radius + reach [m]
+        outline_reach = world.geometry.circumradius + float(np.max(self._h, initial=0.0))
+        self._screen = [(cx, cy, r + outline_reach + self._reach + _TILT_MARGIN) for cx, cy, r in self._obs_list]
+        # the side geoms' axes in the chassis frame: start and edge in the floor plane [m], for the pre-filter
+        rest = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, rest)
+        chassis = m.body("chassis").id
+        cpos, cmat = rest.xpos[chassis], rest.xmat[chassis].reshape(3, 3)
+        segs, _ = side_segments(m, rest)
+        self._body_segs = []
+        for a, b in segs:
+            a_b, b_b = cmat.T @ (a - cpos), cmat.T @ (b - cpos)
+            self._body_segs.append((float(a_b[0]), float(a_b[1]), float(b_b[0] - a_b[0]), float(b_b[1] - a_b[1])))
 
     @property
     def n_constraints(self) -> int:
@@ -102,44 +111,56 @@ class MujocoObstacleField:
         if n == 0:
             return Constraints.empty()
         q = [float(v) for v in q]
-        self._place(q)
         dist = self._inf.copy()
         grad = np.zeros((n, 3))
         pp = self._nan2.copy()
         oo = self._nan2.copy()
-        m, d, ft = self._model, self._scratch, self._fromto
-        if self._side_slice is not None:
-            centres = self._gxpos[self._side_slice].tolist()
-        else:
-            centres = self._gxpos[self._side_ids].tolist()
+        x, y = q[0], q[1]
+        if all(math.hypot(x - cx, y - cy) > far for cx, cy, far in self._screen):
+            return Constraints(dist, grad, pp, oo)  # every obstacle out of reach: no query at all
+        # pre-filter: each side's axis at pose q, projected on the floor, against each obstacle's circle; the pair
+        # is queried only if that distance (exact for an upright chassis, a tilt margin added) is within reach
+        cth, sth = math.cos(q[2]), math.sin(q[2])
+        segs = [
+            (x + cth * ax - sth * ay, y + sth * ax + cth * ay, cth * ex - sth * ey, sth * ex + cth * ey)
+            for ax, ay, ex, ey in self._body_segs
+        ]
         reach = self._reach
+        limit = reach + _TILT_MARGIN
+        pairs = []
+        for k, (ox0, oy0, radius) in enumerate(self._obs_list):
+            for i, (ax, ay, ex, ey) in enumerate(segs):
+                t = ((ox0 - ax) * ex + (oy0 - ay) * ey) / (ex * ex + ey * ey)
+                t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+                if math.hypot(ax + t * ex - ox0, ay + t * ey - oy0) - radius <= limit:
+                    pairs.append((k, i))
+        if not pairs:
+            return Constraints(dist, grad, pp, oo)
+        self._place(q)
+        m, d, ft = self._model, self._scratch, self._fromto
         n_sides = self._n_sides
-        for k, (cx, cy, cr) in enumerate(self._obs_list):
-            for i in range(n_sides):
-                sx, sy, _ = centres[i]
-                # a lower bound on the pair's distance from the bounding circles [m]: skip the query beyond reach
-                if math.hypot(sx - cx, sy - cy) - self._side_reach_list[i] - cr > reach:
-                    continue
-                h = self._h_list[i]
-                distmax = reach - h
-                c = mujoco.mj_geomDistance(m, d, self._sides[i], self._obstacles[k], distmax, ft)
-                if c >= distmax:
-                    continue
-                px, py, pz, ox, oy, oz = ft.tolist()
-                vx, vy, vz = px - ox, py - oy, pz - oz
-                norm = math.sqrt(vx * vx + vy * vy + vz * vz)
-                if norm > 1e-12:
-                    sgn = (1.0 if c >= 0.0 else -1.0) / norm
-                    nx, ny = vx * sgn, vy * sgn
-                else:  # touching: the witness points coincide, fall back on the direction from the obstacle's axis
-                    rn = math.hypot(px - cx, py - cy) or 1.0
-                    nx, ny = (px - cx) / rn, (py - cy) / rn
-                # the point on the side segment: from the capsule's surface, h further from the obstacle
-                wx, wy = px + h * nx, py + h * ny
-                rx, ry = wx - q[0], wy - q[1]
-                j = k * n_sides + i
-                dist[j] = c + h
-                grad[j] = (nx, ny, rx * ny - ry * nx)
-                pp[j] = (wx, wy)
-                oo[j] = (ox, oy)
+        for k, i in pairs:
+            ox0, oy0, _ = self._obs_list[k]
+            h = self._h_list[i]
+            distmax = reach - h
+            c = mujoco.mj_geomDistance(m, d, self._sides[i], self._obstacles[k], distmax, ft)
+            if c >= distmax:
+                continue
+            px, py, pz, ox, oy, oz = ft.tolist()
+            vx, vy, vz = px - ox, py - oy, pz - oz
+            norm = math.sqrt(vx * vx + vy * vy + vz * vz)
+            if norm > 1e-12:
+                sgn = (1.0 if c >= 0.0 else -1.0) / norm
+                nx, ny = vx * sgn, vy * sgn
+            else:  # touching: the witness points coincide, fall back on the direction from the obstacle's axis
+                rn = math.hypot(px - ox0, py - oy0) or 1.0
+                nx, ny = (px - ox0) / rn, (py - oy0) / rn
+            # the point on the side segment: from the capsule's surface, h further from the obstacle
+            wx, wy = px + h * nx, py + h * ny
+            rx, ry = wx - q[0], wy - q[1]
+            j = k * n_sides + i
+            dist[j] = c + h
+            grad[j] = (nx, ny, rx * ny - ry * nx)
+            pp[j] = (wx, wy)
+            oo[j] = (ox, oy)
         return Constraints(dist, grad, pp, oo)

@@ -159,6 +159,7 @@ class World:
 
     def _bind_ids(self) -> None:
         m, d = self.model, self.data
+        mujoco.mj_kinematics(m, d)
         n = self.geometry.n_wheels
         self.chassis_body = m.body("chassis").id
         self.wheel_actuators = np.array([m.actuator(f"wheel{i}").id for i in range(1, n + 1)], dtype=np.int32)
@@ -185,6 +186,27 @@ class World:
         self._inv_r = 1.0 / self.geometry.wheel_radius
         self._is_obstacle = np.zeros(m.ngeom, dtype=bool)
         self._is_obstacle[self.obstacle_geoms] = True
+        # the platform's reach in the floor plane: no contact with an obstacle farther than this is possible [m]
+        chassis = self.chassis_body
+        cpos = d.xpos[chassis, :2]
+        platform = [
+            g
+            for g in range(m.ngeom)
+            if (m.geom_contype[g] or m.geom_conaffinity[g]) and self._in_subtree(int(m.geom_bodyid[g]), chassis)
+        ]
+        self._platform_reach = max(
+            (float(np.hypot(*(d.geom_xpos[g, :2] - cpos))) + float(m.geom_rbound[g]) for g in platform), default=0.0
+        )
+        self._contact_screen = [
+            (c.center[0], c.center[1], c.radius + self._platform_reach + 0.05) for c in self.obstacles
+        ]
+
+    def _in_subtree(self, body: int, root: int) -> bool:
+        while body > 0:
+            if body == root:
+                return True
+            body = int(self.model.body_parentid[body])
+        return False
 
     # --- hot path -------------------------------------------------------------------------------------------------
     def set_rim_speeds(self, u: np.ndarray | Sequence[float]) -> None:
@@ -250,8 +272,11 @@ class World:
     def obstacle_contact(self) -> ObstacleContact:
         """Contacts of the last step involving an obstacle geom: whether any, and the deepest penetration [m]."""
         ncon = self.data.ncon
-        if ncon == 0 or not len(self.obstacle_geoms):
+        if ncon == 0 or not self._contact_screen:
             return ObstacleContact(False, 0.0)
+        x, y = self._root_qpos[0], self._root_qpos[1]
+        if all(math.hypot(x - cx, y - cy) > far for cx, cy, far in self._contact_screen):
+            return ObstacleContact(False, 0.0)  # every obstacle out of the platform's reach: skip the contact list
         contacts = self.data.contact
         hit = self._is_obstacle[contacts.geom[:ncon]].any(axis=1)
         if not hit.any():
