@@ -75,7 +75,8 @@ def test_obstacles_and_zones():
     assert len(World("omni3", [Circle((5.0, 1.0), 0.7)]).zone_geoms) == 0
 
 
-def test_warnings_are_counted_and_bad_arguments_rejected():
+def test_warnings_are_counted_and_bad_arguments_rejected(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo appends its warnings to ./MUJOCO_LOG.TXT
     world = World("omni3")
     w = world.warnings()
     assert "mjWARN_BADQACC" in w and all(v == 0 for v in w.values())
