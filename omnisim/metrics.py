@@ -59,13 +59,24 @@ def sign_changes(x: np.ndarray, deadband: float = 0.0) -> int:
     return int(np.count_nonzero(sgn[1:] != sgn[:-1]))
 
 
+def singular_time(t: np.ndarray, u: np.ndarray, u_max: float) -> float:
+    """Time [s] spent on a singular arc: some wheel near zero (|u_i| < 0.1 u_max) while another is saturated
+    (|u_j| > 0.9 u_max) — the paper's "u1 singular" of simulation 2, absent from the four-wheel simulation 3."""
+    if t.shape[0] < 2:
+        return 0.0
+    a = np.abs(u)
+    singular = np.any(a < 0.1 * u_max, axis=1) & np.any(a > 0.9 * u_max, axis=1)
+    return float(np.sum(np.diff(t)[singular[:-1]]))
+
+
 def run_metrics(trace: Trace, tolerance: Tolerance) -> dict[str, object]:
     """The per-mode block of metrics.json: goal, errors, control bound, clearance, constraints, V_c."""
     ttg = time_to_goal(trace, tolerance)
     final = trace.e[-1]
     has_obstacles = not np.all(np.isnan(trace.clearance))
     min_clear = float(np.nanmin(trace.clearance)) if has_obstacles else None
-    ever_active = np.isfinite(trace.distance) & (trace.distance <= float(trace.info.get("epsilon", -math.inf)))
+    eps = trace.info.get("epsilon")
+    ever_active = trace.distance <= (-math.inf if eps is None else float(eps))
     return {
         "reached_goal": ttg is not None,
         "time_to_goal": ttg,
@@ -77,7 +88,50 @@ def run_metrics(trace: Trace, tolerance: Tolerance) -> dict[str, object]:
         "max_active_constraints": int(np.max(trace.n_active)) if trace.n_samples else 0,
         "constraints_ever_active": int(np.count_nonzero(np.any(ever_active, axis=0))),
         "lyapunov_monotone": lyapunov_monotone(trace.V),
-        "u1_sign_changes_after_1_1s": sign_changes(trace.u[trace.t > 1.1, 0], deadband=1e-3 * trace.u_max),
+        "control_sign_changes": [
+            sign_changes(trace.u[:, i], deadband=1e-3 * trace.u_max) for i in range(trace.u.shape[1])
+        ],
+        "singular_time": singular_time(trace.t, trace.u, trace.u_max),
         "steps": int(trace.info.get("steps", trace.n_samples - 1)),
         "sim_time": float(trace.t[-1]),
     }
+
+
+def path_deviation(points: np.ndarray, path: np.ndarray, chunk: int = 512) -> np.ndarray:
+    """Distance [m] from each point (P, 2) to the polyline ``path`` (Q, 2), timing ignored."""
+    a = path[:-1]
+    ab = path[1:] - a
+    ab2 = np.maximum(np.sum(ab * ab, axis=1), 1e-300)
+    out = np.empty(points.shape[0])
+    for i in range(0, points.shape[0], chunk):
+        p = points[i : i + chunk, None, :]
+        t = np.clip(np.sum((p - a) * ab, axis=2) / ab2, 0.0, 1.0)
+        nearest = a + t[..., None] * ab
+        out[i : i + chunk] = np.min(np.hypot(*(p - nearest).transpose(2, 0, 1)), axis=1)
+    return out
+
+
+def tracking_metrics(physics: Trace, twin: Trace) -> dict[str, float]:
+    """Physics against the twin: at the same instant, along the path, and the velocity error.
+
+    ``*_position_error`` and ``max_heading_error`` compare the two at the same instant; ``max_path_deviation``
+    is the largest distance from a physics position to the twin's path with timing ignored;
+    ``*_velocity_error`` is the measured planar velocity against J(q) u of the commanded u [m/s],
+    ``max_spin_rate_error`` the same for θ̇ [rad/s].
+    """
+    n = min(physics.n_samples, twin.n_samples)
+    dp = physics.q[:n, :2] - twin.q[:n, :2]
+    pos = np.hypot(dp[:, 0], dp[:, 1])
+    out = {
+        "max_position_error": float(np.max(pos)),
+        "rms_position_error": float(np.sqrt(np.mean(pos * pos))),
+        "max_heading_error": float(np.max(np.abs(physics.q[:n, 2] - twin.q[:n, 2]))),
+        "max_path_deviation": float(np.max(path_deviation(physics.q[:, :2], twin.q[:, :2]))),
+    }
+    verr = physics.extra.get("velocity_error")
+    if verr is not None:
+        planar = np.hypot(verr[:, 0], verr[:, 1])
+        out["max_velocity_error"] = float(np.max(planar))
+        out["rms_velocity_error"] = float(np.sqrt(np.mean(planar * planar)))
+        out["max_spin_rate_error"] = float(np.max(np.abs(verr[:, 2])))
+    return out

@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Run omnisim from a checkout with nothing installed: creates ``.venv`` on first use, then runs a command in it.
+
+    python3 dev.py omnisim run scenarios/paper/*.yaml   # any console script of the environment
+    python3 dev.py test [PYTEST ARGS]                   # the test suite
+    python3 dev.py bench [ARGS]                         # the benchmarks
+
+The environment is rebuilt when ``pyproject.toml`` changes. Extras to install can be given in
+``OMNISIM_EXTRAS`` (default ``test``; e.g. ``test,learn`` for Stable-Baselines3).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = ROOT / ".venv"
+BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
+PYTHON = BIN / ("python.exe" if os.name == "nt" else "python")
+
+
+def ensure_environment() -> None:
+    extras = os.environ.get("OMNISIM_EXTRAS", "test")
+    stamp_text = hashlib.sha256((ROOT / "pyproject.toml").read_bytes() + extras.encode()).hexdigest()
+    stamp = VENV / ".omnisim-installed"
+    if PYTHON.exists() and stamp.exists() and stamp.read_text() == stamp_text:
+        return
+    if not PYTHON.exists():
+        print(f"dev.py: creating {VENV}", file=sys.stderr)
+        venv.EnvBuilder(with_pip=True).create(VENV)
+    print(f"dev.py: installing omnisim[{extras}] into {VENV}", file=sys.stderr)
+    subprocess.run([str(PYTHON), "-m", "pip", "install", "-q", "--upgrade", "pip"], check=True)
+    subprocess.run([str(PYTHON), "-m", "pip", "install", "-q", "-e", f"{ROOT}[{extras}]"], check=True)
+    stamp.write_text(stamp_text)
+
+
+def main(argv: list[str]) -> int:
+    if not argv:
+        print(__doc__, file=sys.stderr)
+        return 2
+    ensure_environment()
+    command, *rest = argv
+    if command == "test":
+        args = [str(PYTHON), "-m", "pytest", *rest]
+    elif command == "bench":
+        args = [str(PYTHON), str(ROOT / "bench" / "run.py"), *rest]
+    elif command == "python":
+        args = [str(PYTHON), *rest]
+    elif (BIN / command).exists():
+        args = [str(BIN / command), *rest]
+    else:
+        print(f"dev.py: {command!r} is not a command of the environment (try omnisim, test, bench, python)", file=sys.stderr)
+        return 2
+    return subprocess.call(args, cwd=os.getcwd())
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,192 @@
+"""``omnisim run SCENARIO.yaml [...] [--out DIR] [--mode physics|kinematic|both] [--no-record] [-j N]``.
+
+Every file is validated before anything runs, so a bad file in a batch writes nothing (exit 2). Then each run
+writes ``DIR/<name>/metrics.json`` (and ``recording.rrd``), atomically, and prints one summary row. Exit 0 when
+every run met its expectations, 1 when one did not (or failed), 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from omnisim.errors import ScenarioError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenarios", nargs="+", type=Path, metavar="SCENARIO.yaml", help="scenario files")
+    parser.add_argument("--out", type=Path, default=Path("runs"), metavar="DIR", help="output folder (default: runs)")
+    parser.add_argument(
+        "--mode", choices=("physics", "kinematic", "both"), default=None, help="override simulation.mode"
+    )
+    parser.add_argument("--no-record", action="store_true", help="write metrics.json only, no recording.rrd")
+    parser.add_argument("-j", "--jobs", type=int, default=1, metavar="N", help="worker processes (default 1)")
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run to do: which file, how, and where to write."""
+
+    path: Path
+    mode: str | None
+    out: Path
+    record: bool
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a run reports back to the command."""
+
+    name: str
+    passed: bool
+    row: dict[str, Any]
+    error: str | None = None
+
+
+def _fmt(x: Any, spec: str = ".2f") -> str:
+    return "-" if x is None else format(x, spec)
+
+
+def summary_row(metrics: dict[str, Any], mode: str) -> dict[str, Any]:
+    """The figures shown for a run in the summary table."""
+    phys, kin, track = metrics.get("physics"), metrics.get("kinematic"), metrics.get("tracking")
+    blocks = [b for b in (phys, kin) if b]
+    clear = [b["min_clearance"] for b in blocks if b.get("min_clearance") is not None]
+    return {
+        "scenario": metrics["scenario"],
+        "mode": mode,
+        "result": "PASS" if metrics["passed"] else ("ERROR" if metrics.get("error") else "FAIL"),
+        "t_goal_physics": phys["time_to_goal"] if phys else None,
+        "t_goal_twin": kin["time_to_goal"] if kin else None,
+        "min_clearance": min(clear) if clear else None,
+        "max_abs_u": max(b["max_abs_u"] for b in blocks) if blocks else None,
+        "tracking": track["max_position_error"] if track else None,
+        "wall_time": metrics.get("wall_time"),
+    }
+
+
+HEADER = f"{'scenario':<30} {'mode':<9} {'result':<6} {'t_goal phys/twin [s]':>21} {'clear [m]':>9} " + (
+    f"{'max|u| [m/s]':>12} {'track [m]':>9} {'wall [s]':>8}"
+)
+
+
+def format_row(row: dict[str, Any]) -> str:
+    t_goal = f"{_fmt(row['t_goal_physics'])}/{_fmt(row['t_goal_twin'])}"
+    clear = _fmt(row["min_clearance"], ".3f")
+    return (
+        f"{row['scenario']:<30.30} {row['mode']:<9} {row['result']:<6} {t_goal:>21} {clear:>9} "
+        f"{_fmt(row['max_abs_u'], '.3f'):>12} {_fmt(row['tracking'], '.3f'):>9} {_fmt(row['wall_time'], '.2f'):>8}"
+    )
+
+
+def execute(job: Job, progress: Any = None) -> Outcome:
+    """Load, run and write one scenario (in this process or a worker)."""
+    from omnisim.output import METRICS_FILE, RECORDING_FILE, atomic_write, atomic_write_text, metrics_json, run_dir
+    from omnisim.runner import run_scenario
+    from omnisim.scenario import load_scenario
+
+    scenario = load_scenario(job.path)
+    started = time.perf_counter()
+    result = run_scenario(scenario, job.mode, progress=progress)
+    folder = run_dir(job.out, scenario.name)
+    if job.record:
+        from omnisim.recording import write_recording
+
+        atomic_write(folder / RECORDING_FILE, lambda tmp: write_recording(result, tmp))
+    result.metrics["wall_time"] = round(time.perf_counter() - started, 3)
+    atomic_write_text(folder / METRICS_FILE, metrics_json(result.metrics))
+    return Outcome(scenario.name, bool(result.metrics["passed"]), summary_row(result.metrics, result.mode))
+
+
+def _execute_quietly(job: Job, progress: Any = None) -> Outcome:
+    """A run whose unexpected failure becomes a failed outcome, so that one run never stops the batch."""
+    try:
+        return execute(job, progress)
+    except KeyboardInterrupt:
+        raise
+    except Exception as exc:  # a bug or an environment failure in this run only
+        return Outcome(job.path.stem, False, {}, error=f"{type(exc).__name__}: {exc}")
+
+
+def validate_all(paths: Sequence[Path]) -> list[str]:
+    """Load every file first (bad input: exit 2 before anything runs); the run names, which must be unique."""
+    from omnisim.scenario import load_scenario
+
+    names: dict[str, Path] = {}
+    for path in paths:
+        sc = load_scenario(path)
+        if sc.name in names:
+            raise ScenarioError(f"{path}: key 'name': run name {sc.name!r} is also the name of {names[sc.name]}")
+        names[sc.name] = path
+    return list(names)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.jobs < 1:
+        raise ScenarioError(f"--jobs: must be at least 1, got {args.jobs}")
+    validate_all(args.scenarios)
+    jobs = [Job(p, args.mode, args.out, not args.no_record) for p in args.scenarios]
+    print(HEADER, flush=True)
+    outcomes = _run_parallel(jobs, args.jobs) if args.jobs > 1 and len(jobs) > 1 else _run_serial(jobs)
+    failed = [o for o in outcomes if not o.passed]
+    print(f"{len(outcomes) - len(failed)} of {len(outcomes)} runs met their expectations; results in {args.out}")
+    return 0 if not failed else 1
+
+
+def _report(outcome: Outcome) -> None:
+    if outcome.error:
+        print(f"{outcome.name:<30.30} ERROR  {outcome.error}", flush=True)
+    else:
+        print(format_row(outcome.row), flush=True)
+
+
+def _run_serial(jobs: list[Job]) -> list[Outcome]:
+    outcomes = []
+    show_progress = sys.stderr.isatty() and not os.environ.get("OMNISIM_NO_PROGRESS")
+    for job in jobs:
+        if show_progress:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            with Progress(TextColumn("{task.description}"), BarColumn(), TimeElapsedColumn(), transient=True) as bar:
+                task = bar.add_task(job.path.stem, total=1.0)
+                outcome = _execute_quietly(job, progress=lambda f, t=task: bar.update(t, completed=f))
+        else:
+            outcome = _execute_quietly(job)
+        _report(outcome)
+        outcomes.append(outcome)
+    return outcomes
+
+
+def _run_parallel(jobs: list[Job], workers: int) -> list[Outcome]:
+    outcomes = []
+    show_progress = sys.stderr.isatty() and not os.environ.get("OMNISIM_NO_PROGRESS")
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+        futures = [pool.submit(_execute_quietly, job) for job in jobs]
+        try:
+            if show_progress:
+                from rich.progress import Progress
+
+                with Progress(transient=True) as bar:
+                    task = bar.add_task("runs", total=len(futures))
+                    for fut in as_completed(futures):
+                        outcome = fut.result()
+                        bar.console.print(format_row(outcome.row) if not outcome.error else outcome.error)
+                        bar.advance(task)
+                        outcomes.append(outcome)
+            else:
+                for fut in as_completed(futures):
+                    outcome = fut.result()
+                    _report(outcome)
+                    outcomes.append(outcome)
+        except KeyboardInterrupt:
+            for fut in futures:
+                fut.cancel()
+            raise
+    return outcomes
