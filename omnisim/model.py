@@ -112,17 +112,30 @@ def resolve_model(model: str | Path) -> ModelPaths:
 def load_spec(paths: ModelPaths) -> mujoco.MjSpec:
     """The scene spec of a platform (vehicle included), not compiled.
 
-    The vehicle file is parsed on its own first, so that an XML error names that file and line.
+    The vehicle file is parsed on its own first, so that an XML error names that file and line. Asset files of the
+    vehicle (meshes, textures, height fields, skins) are resolved as MuJoCo resolves them for the vehicle file alone,
+    its ``meshdir`` and ``texturedir`` included (an ``<include>`` would resolve them next to the file, without).
     """
     try:
-        mujoco.MjSpec.from_file(str(paths.vehicle))
+        alone = mujoco.MjSpec.from_file(str(paths.vehicle))
     except ValueError as exc:
         raise ModelError(f"model {paths.name} ({paths.vehicle}): {_one_line(exc)}") from exc
     try:
         spec = mujoco.MjSpec.from_string(paths.scene_xml())
     except ValueError as exc:
         raise ModelError(f"model {paths.name} ({paths.vehicle}) in {paths.scene_template}: {_one_line(exc)}") from exc
-    spec.modelfiledir = str(paths.vehicle.parent)  # the vehicle's relative asset paths stay relative to its file
+    spec.modelfiledir = str(paths.vehicle.parent)
+    base = paths.vehicle.parent
+    for kind, folder in (
+        ("meshes", alone.meshdir),
+        ("hfields", alone.meshdir),
+        ("skins", alone.meshdir),
+        ("textures", alone.texturedir),
+    ):
+        files = {a.name: a.file for a in getattr(alone, kind) if a.file}
+        for asset in getattr(spec, kind):
+            if asset.name in files and not Path(files[asset.name]).is_absolute():
+                asset.file = str(base / folder / files[asset.name])
     return spec
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -83,6 +84,21 @@ def test_a_user_file_that_is_right_loads(tmp_path):
     path = _write(tmp_path, "mine.xml", OMNI3)
     paths, model = load_model(path)
     assert paths.name == "mine" and model.nu == 3
+
+
+def test_a_user_file_with_mesh_files_in_its_meshdir_loads(tmp_path):
+    """Asset paths resolve as for the vehicle file alone, meshdir included, although it is compiled in the scene."""
+    (tmp_path / "assets").mkdir()
+    (tmp_path / "assets" / "tet.obj").write_text(
+        "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+    )
+    text = re.sub(r'<mesh name="omni3_deck" vertex="[^"]*"/>', '<mesh name="omni3_deck" file="tet.obj"/>', OMNI3)
+    text = text.replace('autolimits="true"/>', 'autolimits="true" meshdir="assets"/>', 1)
+    assert "tet.obj" in text and 'meshdir="assets"' in text
+    path = _write(tmp_path, "meshy.xml", text)
+    _, model = load_model(path)
+    assert model.nmesh == 1 and model.mesh_vertnum[0] == 4
+    World(path)
 
 
 @pytest.mark.parametrize(
