@@ -66,8 +66,9 @@ def test_options_and_named_elements(name):
             (mujoco.mjtObj.mjOBJ_JOINT, f"wheel{i}_roller_b{build.ROLLERS_PER_ROW}"),
         ):
             assert mujoco.mj_name2id(m, obj, nm) >= 0, nm
-    # everything named: bodies, joints, actuators, sites, sensors (geoms except none)
+    # everything named: bodies (but the world), joints, actuators, sites, sensors, geoms
     for count, obj in (
+        (m.ngeom, mujoco.mjtObj.mjOBJ_GEOM),
         (m.nbody, mujoco.mjtObj.mjOBJ_BODY),
         (m.njnt, mujoco.mjtObj.mjOBJ_JOINT),
         (m.nu, mujoco.mjtObj.mjOBJ_ACTUATOR),
