@@ -54,7 +54,7 @@ def main(argv: list[str]) -> int:
     elif (BIN / command).exists():
         args = [str(BIN / command), *rest]
     else:
-        print(f"dev.py: {command!r} is not a command of the environment (try omnisim, test, bench, python)", file=sys.stderr)
+        print(f"dev.py: {command!r} is not a command here (omnisim, test, bench, python)", file=sys.stderr)
         return 2
     return subprocess.call(args, cwd=os.getcwd())
 

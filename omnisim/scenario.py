@@ -321,6 +321,12 @@ def scenario_from_mapping(data: Any, path: Path | None = None) -> Scenario:
         spec = ScenarioSpec.model_validate(data)
     except ValidationError as exc:
         raise _first_error(exc, data, where) from None
+    steps = 1.0 / (spec.controller.rate * spec.simulation.timestep)
+    if round(steps) < 1 or abs(steps - round(steps)) > 1e-6 * steps:
+        raise ScenarioError(
+            f"{where}: key 'controller.rate': {spec.controller.rate:g} Hz must divide 1/simulation.timestep "
+            f"({1.0 / spec.simulation.timestep:g} Hz) into a whole number of physics steps"
+        )
     vehicle, geometry = _resolve_vehicle(spec.vehicle, path, where)
     scenario = Scenario(spec, path, geometry, vehicle)
     _check_poses(scenario, where)

@@ -1,12 +1,17 @@
 """The ideal kinematic twin: the paper's closed loop ``q̇ = J(q) u(q, t)`` integrated accurately.
 
-Method: the explicit Runge-Kutta pair of Dormand and Prince of order 8(5,3) (scipy's ``DOP853``) with adaptive
-steps, relative tolerance 1e-9 and absolute tolerance 1e-11 by default, sampled through its dense output at
-the control instants ``k / rate``. The right-hand side is continuous but only piecewise smooth (the penalty's
-second derivative jumps when a constraint becomes active; the sampled sides switch their nearest point), which
-the error control handles by shortening the steps there. ``tests/test_twin.py`` shows that tightening the
-tolerances 1000-fold (the error of an order-8 method then corresponds to steps more than halved) changes
-the time to the goal by far less than 0.1 %.
+Method: LSODA (scipy's ``solve_ivp``), a variable-order, variable-step multistep integrator that switches
+between Adams (non-stiff) and BDF (stiff) formulas as the problem demands, with relative tolerance 1e-10 and
+absolute tolerance 1e-12, sampled at the control instants ``k / rate``. The switch matters: a strong penalty
+(c from (14)) pressing the platform against a safety zone makes the loop stiff, and an explicit Runge-Kutta
+method then needs a hundred times more steps (24 s instead of 0.15 s for
+``scenarios/examples/penalty-auto-cluttered.yaml``). The right-hand side is continuous but only piecewise
+smooth (the penalty's second derivative jumps when a constraint becomes active; the sampled sides switch their
+nearest point), which the error control handles by shortening the steps there.
+
+Accuracy (``tests/test_twin.py``): against an independent explicit Runge-Kutta reference (Dormand-Prince 8(5,3),
+rtol 1e-12) the sampled poses agree to 1e-6 and the time to the goal to 0.01 %, and tightening the tolerances
+100-fold changes the time to the goal by far less than the 0.1 % the design asks for.
 """
 
 from __future__ import annotations
@@ -38,9 +43,10 @@ def simulate_twin(
     duration: float,
     field: ObstacleField | None = None,
     rate: float = 100.0,
-    rtol: float = 1e-9,
-    atol: float = 1e-11,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
     clearance_field: CircleField | None = None,
+    method: str = "LSODA",
 ) -> Trace:
     """Integrate the closed loop from q0 for ``duration`` [s] and sample it at ``rate`` [Hz].
 
@@ -51,6 +57,7 @@ def simulate_twin(
         field: the obstacle field the controller sees (None: free space).
         rate: sampling rate [Hz] of the returned trace.
         rtol, atol: the integrator's tolerances.
+        method: a ``scipy.integrate.solve_ivp`` method (LSODA by default; DOP853 for an explicit reference).
         clearance_field: exact field for the ``clearance`` column (default: ``field`` if it is an exact
             :class:`CircleField`, else an exact one built from it).
 
@@ -65,13 +72,13 @@ def simulate_twin(
 
     times = sample_times(duration, rate)
     sol = solve_ivp(
-        rhs, (0.0, float(times[-1])), np.asarray(q0, dtype=float), method="DOP853", t_eval=times, rtol=rtol, atol=atol
+        rhs, (0.0, float(times[-1])), np.asarray(q0, dtype=float), method=method, t_eval=times, rtol=rtol, atol=atol
     )
     if not sol.success:
         raise RuntimeError(f"kinematic twin: integration failed: {sol.message}")
     q = sol.y.T.copy()
     trace = _diagnose(controller, times, q, field, clearance_field)
-    trace.info.update({"integrator": "DOP853", "rtol": rtol, "atol": atol, "rhs_evaluations": int(sol.nfev)})
+    trace.info.update({"integrator": method, "rtol": rtol, "atol": atol, "rhs_evaluations": int(sol.nfev)})
     return trace
 
 
@@ -145,8 +152,8 @@ def simulate_twin_acceleration(
     duration: float,
     u0: np.ndarray | None = None,
     rate: float = 100.0,
-    rtol: float = 1e-9,
-    atol: float = 1e-11,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
 ) -> dict[str, np.ndarray]:
     """Integrate the acceleration-level loop: state (q, u) with ``q̇ = J(q) u`` and ``u̇ = a(q, J(q) u)``.
 
@@ -164,7 +171,7 @@ def simulate_twin_acceleration(
 
     times = sample_times(duration, rate)
     y0 = np.concatenate([np.asarray(q0, dtype=float), u_start])
-    sol = solve_ivp(rhs, (0.0, float(times[-1])), y0, method="DOP853", t_eval=times, rtol=rtol, atol=atol)
+    sol = solve_ivp(rhs, (0.0, float(times[-1])), y0, method="LSODA", t_eval=times, rtol=rtol, atol=atol)
     if not sol.success:
         raise RuntimeError(f"kinematic twin: integration failed: {sol.message}")
     y = sol.y.T

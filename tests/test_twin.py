@@ -36,7 +36,7 @@ def test_all_five_paper_simulations_are_shipped():
 def test_controls_stay_within_u_max_at_every_sample(paper_twins, stem):
     sc, tr = paper_twins[stem]
     assert np.max(np.abs(tr.u)) <= sc.spec.controller.u_max
-    assert tr.n_samples == int(round(sc.spec.simulation.duration * 100)) + 1
+    assert tr.n_samples == round(sc.spec.simulation.duration * 100) + 1
 
 
 @pytest.mark.parametrize("stem", [p.stem for p in PAPER_FILES])
@@ -64,22 +64,25 @@ def test_simulation_5_keeps_every_constraint_beyond_a_tenth_of_epsilon(paper_twi
 
 
 def test_simulation_4_reaches_the_goal_collision_free_through_active_constraints(paper_twins):
-    sc, tr = paper_twins["4-cluttered"]
+    _sc, tr = paper_twins["4-cluttered"]
     assert time_to_goal(tr, Tolerance(0.02, 0.02)) is not None
     assert np.min(tr.clearance) > 0
     assert 1 <= np.max(tr.n_active) <= 6
 
 
-@pytest.mark.parametrize("stem", ["2-large-displacement", "4-cluttered"])
+@pytest.mark.parametrize("stem", ["2-large-displacement", "4-cluttered", "5-one-obstacle"])
 def test_integration_error_is_negligible_in_time_to_goal(paper_twins, stem):
-    """Tightening the tolerances 1000-fold (more than halving an 8th-order method's steps) moves t_goal < 0.1 %."""
-    sc, tr = paper_twins[stem]
-    _, fine = twin_of(PAPER / f"{stem}.yaml", rtol=1e-12, atol=1e-14)
+    """Against an explicit Runge-Kutta reference and against 100-fold tighter tolerances: t_goal moves < 0.1 %."""
+    _sc, tr = paper_twins[stem]
+    _, reference = twin_of(PAPER / f"{stem}.yaml", method="DOP853", rtol=1e-12, atol=1e-14)
+    _, tighter = twin_of(PAPER / f"{stem}.yaml", rtol=1e-12, atol=1e-14)
     tol = Tolerance(0.01, 0.01)
-    coarse_t, fine_t = time_to_goal(tr, tol), time_to_goal(fine, tol)
-    assert coarse_t is not None and fine_t is not None
-    assert abs(coarse_t - fine_t) / fine_t < 1e-3
-    assert np.max(np.abs(tr.q - fine.q)) < 1e-5
+    t_goal = time_to_goal(tr, tol)
+    assert t_goal is not None
+    for other in (reference, tighter):
+        t_other = time_to_goal(other, tol)
+        assert t_other is not None and abs(t_goal - t_other) / t_other < 1e-4
+        assert np.max(np.abs(tr.q - other.q)) < 1e-6
 
 
 def test_the_intended_saturation_drives_the_vehicle_to_the_goal(omni3):

@@ -1,0 +1,18 @@
+# Expected failure the paper reports for simulation 4: with c from the bound (14) (c = 1784 here instead of
+# the paper's 10) "the choice of c according to formula (14) led us to stopping the vehicle before
+# configuration q_f was attained". The penalty is safe (Theorem 2: every c^j ≥ ε/10) but too strong to let
+# the platform through the gap it needs.
+name: penalty-auto-cluttered
+vehicle: omni3
+start: [15.0, 10.0, 3.0]
+goal: [0.0, 0.0, 0.0]
+controller:
+  u_max: 1.5
+  gains: [8, 10, 10]
+  penalty: {c: auto, epsilon: 1.0}
+obstacles:
+  - {center: [12.0, 6.0], radius: 0.5}
+  - {center: [6.0, 5.5], radius: 0.5}
+  - {center: [9.0, 10.0], radius: 1.5}
+simulation: {mode: both, duration: 25.0}
+expect: {reach_goal: false, collision_free: true}
