@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from omnisim.errors import ControllerError
-from omnisim.kinematics import jacobian, wheel_matrix
+from omnisim.kinematics import wheel_matrix
 from omnisim.obstacles import Constraints
 from omnisim.vehicle import VehicleGeometry
 
@@ -43,7 +43,7 @@ class Saturation:
     name = "tanh(x/2)"
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        return np.tanh(0.5 * np.asarray(x, dtype=float))
+        return np.tanh(np.multiply(x, 0.5))
 
     def integral(self, x: np.ndarray) -> np.ndarray:
         """F(x) = ∫₀ˣ f(s) ds, element-wise; here 2 ln cosh(x/2), evaluated without overflow."""
@@ -111,6 +111,9 @@ def as_saturation(f: Callable[[np.ndarray], np.ndarray] | None) -> Saturation:
 # --------------------------------------------------------------------------------------------------------------
 # Parameters
 
+_ZERO3 = np.zeros(3)
+_ZERO3.setflags(write=False)
+
 
 def _positive(name: str, value: float) -> float:
     try:
@@ -152,14 +155,11 @@ class Penalty:
 
     def gradient(self, constraints: Constraints) -> tuple[np.ndarray, float, int]:
         """(∂U/∂q (3,), U, N' the number of active constraints) at the given constraints."""
-        gap = constraints.distance - self.epsilon
-        active = gap <= 0.0
-        n_active = int(np.count_nonzero(active))
+        gap = np.minimum(constraints.distance - self.epsilon, 0.0)  # (c^j - ε) where active, else 0 (+inf too)
+        n_active = int(np.count_nonzero(gap))
         if n_active == 0:
-            return np.zeros(3), 0.0, 0
-        g = gap[active]
-        grad = 2.0 * self.c * (g @ constraints.gradient[active])
-        return grad, self.c * float(g @ g), n_active
+            return _ZERO3, 0.0, 0
+        return (2.0 * self.c) * (gap @ constraints.gradient), self.c * float(gap @ gap), n_active
 
 
 def penalty_bound(
@@ -258,7 +258,7 @@ class SoftStart:
 # The velocity-level laws (7), (8), (10), (11)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class ControlOutput:
     """What a law returns at one instant.
 
@@ -307,6 +307,9 @@ class LyapunovController:
     _goal: np.ndarray = field(init=False, repr=False, compare=False)
     _lam: np.ndarray = field(init=False, repr=False, compare=False)
     _f: Saturation = field(init=False, repr=False, compare=False)
+    _j0t_t: tuple[tuple[float, float, float], ...] = field(init=False, repr=False, compare=False)
+    _goal_t: tuple[float, float, float] = field(init=False, repr=False, compare=False)
+    _lam_t: tuple[float, float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "u_max", _positive("u_max", self.u_max))
@@ -316,6 +319,9 @@ class LyapunovController:
         object.__setattr__(self, "_lam", lam)
         object.__setattr__(self, "_goal", _vector3("goal", self.goal))
         object.__setattr__(self, "_f", as_saturation(self.saturation))
+        object.__setattr__(self, "_j0t_t", tuple(tuple(row) for row in self.geometry.body_jacobian.T.tolist()))
+        object.__setattr__(self, "_goal_t", tuple(self._goal.tolist()))
+        object.__setattr__(self, "_lam_t", tuple(lam.tolist()))
 
     @property
     def f(self) -> Saturation:
@@ -331,18 +337,49 @@ class LyapunovController:
         return 1.0 if self.soft_start is None else self.soft_start.nu(t)
 
     def __call__(self, q: np.ndarray, t: float = 0.0, constraints: Constraints | None = None) -> ControlOutput:
-        """The control at pose q (x [m], y [m], θ [rad]) and time t [s] given the constraints at q."""
-        e = self.error(q)
-        lam_e = self._lam * e
-        v = 0.5 * float(lam_e @ e)
+        """The control at pose q (x [m], y [m], θ [rad]) and time t [s] given the constraints at q.
+
+        Written with Python floats: for three or four wheels and a few constraints this is several times faster
+        than small numpy arrays, and the physics loop calls it at every control instant.
+        """
+        x, y, theta = (float(v) for v in q)
+        g0, g1, g2 = self._goal_t
+        l0, l1, l2 = self._lam_t
+        e0, e1, e2 = x - g0, y - g1, theta - g2
+        a0, a1, a2 = l0 * e0, l1 * e1, l2 * e2
+        v = 0.5 * (a0 * e0 + a1 * e1 + a2 * e2)
+        pen, n_active, grad_u = 0.0, 0, _ZERO3
         if self.penalty is not None and constraints is not None and constraints.n:
-            grad_u, pen, n_active = self.penalty.gradient(constraints)
+            eps = self.penalty.epsilon
+            two_c = 2.0 * self.penalty.c
+            b0 = b1 = b2 = 0.0
+            for j, dj in enumerate(constraints.distance.tolist()):
+                if dj <= eps:
+                    gap = dj - eps
+                    pen += gap * gap
+                    n_active += 1
+                    gx, gy, gt = constraints.gradient[j].tolist()
+                    b0 += gap * gx
+                    b1 += gap * gy
+                    b2 += gap * gt
+            if n_active:
+                pen *= self.penalty.c
+                b0, b1, b2 = two_c * b0, two_c * b1, two_c * b2
+                grad_u = np.array((b0, b1, b2))
+                a0, a1, a2 = a0 + b0, a1 + b1, a2 + b2
+        # s = J(θ)ᵀ a with J(θ) = R(θ) J(0): rotate a into the body frame, then J(0)ᵀ
+        c, sn = math.cos(theta), math.sin(theta)
+        w0, w1 = c * a0 + sn * a1, c * a1 - sn * a0
+        s = [r0 * w0 + r1 * w1 + r2 * a2 for r0, r1, r2 in self._j0t_t]
+        nu = 1.0 if self.soft_start is None else self.soft_start.nu(t)
+        scale = -nu * self.u_max
+        if self._f is TANH:
+            u = np.array([scale * math.tanh(0.5 * si) for si in s])
+            s_arr = np.array(s)
         else:
-            grad_u, pen, n_active = np.zeros(3), 0.0, 0
-        s = jacobian(self.geometry, float(q[2])).T @ (lam_e + grad_u)
-        nu = self.nu(t)
-        u = -nu * self.u_max * self._f(s)
-        return ControlOutput(u, s, e, v + pen, pen, n_active, nu, grad_u)
+            s_arr = np.array(s)
+            u = scale * self._f(s_arr)
+        return ControlOutput(u, s_arr, np.array((e0, e1, e2)), v + pen, pen, n_active, nu, grad_u)
 
     def lyapunov(self, q: np.ndarray, constraints: Constraints | None = None) -> tuple[float, float]:
         """(V_c, U) at pose q, (13)."""

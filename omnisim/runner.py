@@ -100,21 +100,18 @@ def run_physics(
     qdot_log = np.zeros((n_samples, 3))
     u_log = np.zeros((n_samples, n_wheels))
     s_log = np.zeros((n_samples, n_wheels))
-    v_log = np.zeros(n_samples)
-    pen_log = np.zeros(n_samples)
-    act_log = np.zeros(n_samples, dtype=np.int64)
-    nu_log = np.zeros(n_samples)
+    diag_log = np.zeros((n_samples, 4))  # V_c, U, N', ν
     dist_log = np.full((n_samples, n_con), math.inf)
     pp_log = np.full((n_samples, n_con, 2), math.nan)
     op_log = np.full((n_samples, n_con, 2), math.nan)
-    contact_log = np.zeros(n_samples, dtype=bool)
-    depth_log = np.zeros(n_samples)
+    contact_log = np.zeros((n_samples, 2))  # contact (0/1), penetration depth [m]
     wheel_log = np.zeros((n_samples, n_wheels))  # measured rim speeds ω·r [m/s]
 
     if reference is not None:
         headroom = spec.controller.headroom * ctrl.u_max
         fb_gains = np.asarray(spec.controller.feedback_gains, dtype=float)
-    dof = np.array([int(world.model.jnt_dofadr[j]) for j in world.wheel_joints])
+    wheel_dofs = np.array([int(world.model.jnt_dofadr[j]) for j in world.wheel_joints])
+    qvel = world.data.qvel
     r = geometry.wheel_radius
     error: str | None = None
     last = n_samples - 1
@@ -124,7 +121,7 @@ def run_physics(
         q = world.pose()
         q_log[k] = q
         qdot_log[k] = world.pose_rate()
-        np.multiply(world.data.qvel[dof], r, out=wheel_log[k])
+        wheel_log[k] = qvel[wheel_dofs]
         q_meas = q + rng.normal(0.0, 1.0, 3) * noise if noisy else q
         con = field.evaluate(q_meas) if field is not None else None
         out = ctrl(q_meas, t, con)
@@ -134,14 +131,21 @@ def run_physics(
             err = q_meas - reference.q[k]
             s_fb = jacobian(geometry, float(q_meas[2])).T @ (fb_gains * err)
             u = reference.u[k] - headroom * ctrl.f(s_fb)
-        u_log[k], s_log[k] = u, out.s
-        v_log[k], pen_log[k], act_log[k], nu_log[k] = out.V, out.U, out.n_active, out.nu
-        if con is not None:
+        u_log[k] = u
+        s_log[k] = out.s
+        diag_log[k] = (out.V, out.U, out.n_active, out.nu)
+        if con is not None and out.n_active:
             dist_log[k], pp_log[k], op_log[k] = con.distance, con.platform_point, con.obstacle_point
+        elif con is not None:
+            dist_log[k] = con.distance
         contact = world.obstacle_contact()
-        contact_log[k], depth_log[k] = contact.contact, contact.depth
-        error = _diverged(world, q)
-        if error is not None or k == last:
+        if contact.contact:
+            contact_log[k] = (1.0, contact.depth)
+        if not (math.isfinite(q[0]) and math.isfinite(q[1]) and math.isfinite(q[2])) or k % 10 == 0 or k == last:
+            error = _diverged(world, q)  # NaN at once (no auto-reset), warnings and tilt every 0.1 s at 100 Hz
+            if error is not None:
+                break
+        if k == last:
             break
         world.set_rim_speeds(u)
         world.step(k_steps)
@@ -158,16 +162,16 @@ def run_physics(
         qdot=qdot_log[:n],
         u=u_log[:n],
         s=s_log[:n],
-        V=v_log[:n],
-        U=pen_log[:n],
-        n_active=act_log[:n],
-        nu=nu_log[:n],
+        V=diag_log[:n, 0].copy(),
+        U=diag_log[:n, 1].copy(),
+        n_active=diag_log[:n, 2].astype(np.int64),
+        nu=diag_log[:n, 3].copy(),
         distance=dist_log[:n],
         platform_point=pp_log[:n],
         obstacle_point=op_log[:n],
         clearance=clearance,
-        contact=contact_log[:n] | (np.nan_to_num(clearance, nan=math.inf) < 0.0),
-        extra={"wheel_speed": wheel_log[:n], "penetration": depth_log[:n]},
+        contact=(contact_log[:n, 0] > 0.0) | (np.nan_to_num(clearance, nan=math.inf) < 0.0),
+        extra={"wheel_speed": wheel_log[:n] * r, "penetration": contact_log[:n, 1].copy()},
         info={
             "steps": k * k_steps,
             "epsilon": scenario.epsilon,
@@ -177,23 +181,24 @@ def run_physics(
     )
     if error is not None:
         trace.info["error"] = error
-    commanded = np.einsum("kij,kj->ki", _jacobians(geometry, trace.q[:, 2]), trace.u)
-    trace.extra["velocity_error"] = trace.qdot - commanded
+    trace.extra["velocity_error"] = trace.qdot - commanded_rates(geometry, trace.q[:, 2], trace.u)
     if progress is not None:
         progress(1.0)
     return trace, world
 
 
-def _jacobians(geometry, theta: np.ndarray) -> np.ndarray:
-    return np.stack([jacobian(geometry, float(th)) for th in theta])
+def commanded_rates(geometry, theta: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """J(θ_k) u_k for every sample (T,) and (T, n): the pose rates (T, 3) the commands ask for."""
+    body = u @ geometry.body_jacobian.T  # J(θ) u = R(θ) J(0) u
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([c * body[:, 0] - s * body[:, 1], s * body[:, 0] + c * body[:, 1], body[:, 2]], axis=1)
 
 
 def _diverged(world, q: np.ndarray) -> str | None:
     """Why the physics must stop now, or None."""
     if not (math.isfinite(q[0]) and math.isfinite(q[1]) and math.isfinite(q[2])):
         return f"diverged at t = {world.time:.3f} s: the pose is not finite"
-    warnings = world.data.warning.number
-    if warnings.any():
+    if any(world.data.warning.number.tolist()):
         names = [n for n, c in world.warnings().items() if c]
         return f"diverged at t = {world.time:.3f} s: MuJoCo warning {', '.join(names)}"
     roll, pitch = world.tilt()

@@ -171,6 +171,23 @@ class Scenario:
     def __repr__(self) -> str:
         return f"Scenario({self.name!r}, vehicle={self.vehicle!r}, path={str(self.path) if self.path else None!r})"
 
+    def override(self, **blocks: dict[str, Any]) -> Scenario:
+        """A copy with some keys of some blocks replaced, validated again, e.g. ``override(controller={"loop": ...})``.
+
+        Raises:
+            ScenarioError: when the result is not a valid scenario (names the key and the value).
+        """
+        data = self.spec.model_dump()
+        for block, changes in blocks.items():
+            if block not in data or not isinstance(data[block], dict):
+                raise ScenarioError(f"{self.path or 'scenario'}: key {block!r}: not a block that can be overridden")
+            data[block] = data[block] | changes
+        try:
+            spec = ScenarioSpec.model_validate(data)
+        except ValidationError as exc:
+            raise _first_error(exc, data, str(self.path or "scenario")) from None
+        return Scenario(spec, self.path, self.geometry, self.vehicle)
+
     @property
     def start(self) -> np.ndarray:
         """q0 (3,) [m, m, rad]."""

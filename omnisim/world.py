@@ -113,6 +113,8 @@ class World:
         self.q0 = q0
         spec = load_spec(self.paths)
         spec.option.timestep = float(timestep)
+        # an unstable simulation must show as NaN, not be silently restarted from q0 (MuJoCo's auto-reset)
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
         chassis = spec.body("chassis")
         if chassis is None:
             raise ModelError(f"model {self.paths.label}: missing or wrong: body 'chassis'")

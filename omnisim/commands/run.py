@@ -26,6 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--mode", choices=("physics", "kinematic", "both"), default=None, help="override simulation.mode"
     )
+    parser.add_argument(
+        "--loop", choices=("direct", "reference"), default=None, help="override controller.loop (physics loop)"
+    )
     parser.add_argument("--no-record", action="store_true", help="write metrics.json only, no recording.rrd")
     parser.add_argument("-j", "--jobs", type=int, default=1, metavar="N", help="worker processes (default 1)")
 
@@ -38,6 +41,7 @@ class Job:
     mode: str | None
     out: Path
     record: bool
+    loop: str | None = None
 
 
 @dataclass(frozen=True)
@@ -93,6 +97,8 @@ def execute(job: Job, progress: Any = None) -> Outcome:
     from omnisim.scenario import load_scenario
 
     scenario = load_scenario(job.path)
+    if job.loop is not None:
+        scenario = scenario.override(controller={"loop": job.loop})
     started = time.perf_counter()
     result = run_scenario(scenario, job.mode, progress=progress)
     folder = run_dir(job.out, scenario.name)
@@ -132,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise ScenarioError(f"--jobs: must be at least 1, got {args.jobs}")
     validate_all(args.scenarios)
-    jobs = [Job(p, args.mode, args.out, not args.no_record) for p in args.scenarios]
+    jobs = [Job(p, args.mode, args.out, not args.no_record, args.loop) for p in args.scenarios]
     print(HEADER, flush=True)
     outcomes = _run_parallel(jobs, args.jobs) if args.jobs > 1 and len(jobs) > 1 else _run_serial(jobs)
     failed = [o for o in outcomes if not o.passed]
