@@ -81,10 +81,13 @@ def run_physics(
     Returns the trace and the :class:`~omnisim.world.World` it ran in.
     """
     from omnisim.mujoco_field import MujocoObstacleField  # mujoco only where the physics runs
-    from omnisim.world import World
+    from omnisim.world import PhysicsOverrides, World
 
     spec = scenario.spec
-    world = World(scenario.vehicle, scenario.obstacles, scenario.epsilon, scenario.start, spec.simulation.timestep)
+    overrides = PhysicsOverrides(**spec.physics.model_dump())
+    world = World(
+        scenario.vehicle, scenario.obstacles, scenario.epsilon, scenario.start, spec.simulation.timestep, overrides
+    )
     geometry = world.geometry
     ctrl: LyapunovController = scenario.controller(geometry)
     field = MujocoObstacleField(world, reach=scenario.epsilon) if scenario.obstacles and scenario.epsilon else None

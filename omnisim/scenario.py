@@ -8,13 +8,14 @@ nor the goal may overlap an obstacle or, with a penalty, lie inside a safety zon
 
 Optional blocks beyond DESIGN.md (each with a default, so every schema-1 file stays valid):
 ``controller.feedback_gains`` (reference loop), ``simulation.twin_field`` / ``samples_per_side`` (the twin's
-obstacle distances), ``noise`` (sensor noise on the measured pose), ``seed``.
+obstacle distances), ``noise`` (sensor noise on the measured pose), ``physics`` (integrator, friction, actuator
+limits, payload), ``seed``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -124,6 +125,20 @@ class ExpectSpec(_Block):
     collision_free: Annotated[bool, Strict()] = Field(True, description="no contact or penetration")
 
 
+class PhysicsSpec(_Block):
+    """Changes to the platform model's physics for robustness studies; absent keys keep the model's values."""
+
+    integrator: Literal["implicitfast", "implicit", "euler", "rk4"] | None = Field(
+        None, description="MuJoCo integrator (the models use implicitfast)"
+    )
+    friction: PositiveNumber | None = Field(None, description="roller-floor sliding friction μ [-]")
+    wheel_torque: PositiveNumber | None = Field(None, description="wheel actuator torque limit [N·m]")
+    wheel_gain: PositiveNumber | None = Field(None, description="velocity actuator gain kv [N·m·s/rad]")
+    payload: Annotated[float, Strict(), Field(ge=0)] | None = Field(
+        None, description="extra mass on the deck at the centre [kg]"
+    )
+
+
 class NoiseSpec(_Block):
     """Gaussian noise on the pose the physics loop's controller measures (standard deviations)."""
 
@@ -148,6 +163,7 @@ class ScenarioSpec(_Block):
     tolerance: ToleranceSpec = ToleranceSpec()
     expect: ExpectSpec = ExpectSpec()
     noise: NoiseSpec = NoiseSpec()
+    physics: PhysicsSpec = PhysicsSpec()
     seed: Annotated[int, Strict(), Field(ge=0)] = Field(0, description="seed of every random draw of the run")
 
 
@@ -351,7 +367,7 @@ def scenario_from_mapping(data: Any, path: Path | None = None) -> Scenario:
 
 
 def _resolve_vehicle(vehicle: str, path: Path | None, where: str) -> tuple[str, VehicleGeometry]:
-    from omnisim.model import BUILTIN_MODELS, geometry_from_model, load_model  # mujoco only when needed
+    from omnisim.model import BUILTIN_MODELS  # mujoco only when needed
 
     target = vehicle
     if vehicle not in BUILTIN_MODELS:
@@ -360,10 +376,22 @@ def _resolve_vehicle(vehicle: str, path: Path | None, where: str) -> tuple[str, 
             p = path.parent / p
         target = str(p.resolve())
     try:
-        paths, model = load_model(target)
-        return target, geometry_from_model(model, paths.name)
+        stamp = Path(target).stat().st_mtime_ns if target not in BUILTIN_MODELS else 0
+    except OSError:
+        stamp = -1
+    try:
+        return target, _model_geometry(target, stamp)
     except ModelError as exc:
         raise ScenarioError(f"{where}: key 'vehicle': {exc}") from None
+
+
+@lru_cache(maxsize=32)
+def _model_geometry(target: str, stamp: int) -> VehicleGeometry:
+    """The geometry of a platform model, compiled once per file version (``stamp``: its modification time)."""
+    from omnisim.model import geometry_from_model, load_model
+
+    paths, model = load_model(target)
+    return geometry_from_model(model, paths.name)
 
 
 def _check_poses(scenario: Scenario, where: str) -> None:

@@ -13,6 +13,7 @@ MuJoCo reports for a penetration is the horizontal one the controller needs.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -43,6 +44,84 @@ OBSTACLE_EXTRA_HALF_HEIGHT = 1.0
 OBSTACLE_RGBA = (0.55, 0.35, 0.25, 1.0)
 ZONE_RGBA = (1.0, 0.25, 0.2, 0.18)
 OBSTACLE_FRICTION = (0.5, 0.005, 0.0001)
+
+
+_log = logging.getLogger("omnisim.mujoco")
+
+
+def _route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to the ``omnisim.mujoco`` logger instead of stdout and ``MUJOCO_LOG.TXT`` in the
+    working directory (a run that goes unstable reports it in its metrics); a handler set by the user is kept."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(lambda message: _log.warning("MuJoCo: %s", message))
+
+
+_route_mujoco_warnings()
+
+INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "rk4": mujoco.mjtIntegrator.mjINT_RK4,
+    "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+}
+
+
+@dataclass(frozen=True)
+class PhysicsOverrides:
+    """Changes to the platform model's physics for one world (None: keep the model's value).
+
+    Attributes:
+        integrator: MuJoCo integrator, one of ``INTEGRATORS`` (the models use implicitfast).
+        friction: sliding friction μ between rollers and floor [-] (MuJoCo combines geoms by the maximum, so
+            both the rollers and the floor get μ).
+        wheel_torque: the wheel actuators' torque limit [N·m].
+        wheel_gain: the velocity actuators' gain kv [N·m·s/rad].
+        payload: extra mass [kg] carried on the deck at the platform centre, 5 cm above the axles.
+    """
+
+    integrator: str | None = None
+    friction: float | None = None
+    wheel_torque: float | None = None
+    wheel_gain: float | None = None
+    payload: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.integrator is not None and self.integrator not in INTEGRATORS:
+            raise GeometryError(f"physics: integrator must be one of {sorted(INTEGRATORS)}, got {self.integrator!r}")
+        for name in ("friction", "wheel_torque", "wheel_gain"):
+            v = getattr(self, name)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise GeometryError(f"physics: {name} must be a positive finite number, got {v!r}")
+        if self.payload is not None and not (math.isfinite(self.payload) and self.payload >= 0):
+            raise GeometryError(f"physics: payload must be a finite number >= 0 [kg], got {self.payload!r}")
+
+    def apply(self, spec: mujoco.MjSpec, n_wheels: int) -> None:
+        """Write the overrides into a platform spec (before it is compiled)."""
+        if self.integrator is not None:
+            spec.option.integrator = INTEGRATORS[self.integrator]
+        if self.friction is not None:
+            for geom in spec.geoms:
+                if geom.name == "floor" or "_roller_" in geom.name:
+                    geom.friction = [self.friction, *list(geom.friction)[1:]]
+        for i in range(1, n_wheels + 1):
+            act = spec.actuator(f"wheel{i}")
+            if act is None:
+                continue
+            if self.wheel_torque is not None:
+                act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                act.forcerange = [-self.wheel_torque, self.wheel_torque]
+            if self.wheel_gain is not None:
+                act.gainprm = [self.wheel_gain, *list(act.gainprm)[1:]]
+                bias = list(act.biasprm)
+                bias[2] = -self.wheel_gain
+                act.biasprm = bias
+        if self.payload:
+            chassis = spec.body("chassis")
+            load = chassis.add_body(name="payload", pos=[0.0, 0.0, 0.05])
+            side = 0.4  # a 0.4 m cube's inertia [kg·m²]
+            load.mass = self.payload
+            load.inertia = [self.payload * side * side / 6.0] * 3
+            load.explicitinertial = True
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,6 +160,7 @@ class World:
         epsilon: the penalty's safety distance ε [m] for the zone visuals, or None for no zones.
         q0: start pose (x [m], y [m], θ [rad]); θ may be any real number (the unwrapped heading starts there).
         timestep: physics step [s].
+        physics: changes to the model's physics (integrator, friction, actuators, payload), or None.
 
     Attributes:
         model, data: the compiled ``MjModel`` and its ``MjData``.
@@ -99,6 +179,7 @@ class World:
         epsilon: float | None = None,
         q0: Sequence[float] = (0.0, 0.0, 0.0),
         timestep: float = 0.002,
+        physics: PhysicsOverrides | None = None,
     ) -> None:
         q0 = tuple(float(v) for v in q0)
         if len(q0) != 3 or not all(math.isfinite(v) for v in q0):
@@ -121,6 +202,9 @@ class World:
         chassis.pos = [q0[0], q0[1], chassis.pos[2]]
         chassis.quat = [math.cos(q0[2] / 2), 0.0, 0.0, math.sin(q0[2] / 2)]
         self._add_obstacles(spec)
+        if physics is not None:
+            physics.apply(spec, sum(1 for a in spec.actuators if a.name.startswith("wheel")))
+        self.physics = physics
         self.spec = spec
         self.model: mujoco.MjModel = compile_spec(spec, self.paths)
         validate_model(self.model, self.paths.label)
