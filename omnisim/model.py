@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,8 +32,18 @@ import numpy as np
 from omnisim.errors import GeometryError, ModelError, ModelNotFoundError
 from omnisim.vehicle import VehicleGeometry
 
+
+def _models_dir() -> Path:
+    """``models/`` of the source tree (a checkout or an editable install), else the copy a wheel installs in
+    ``<prefix>/share/omnisim/models`` (``[tool.setuptools.data-files]`` in pyproject.toml)."""
+    source = Path(__file__).resolve().parent.parent / "models"
+    if (source / "scene.xml").is_file():
+        return source
+    return Path(sys.prefix) / "share" / "omnisim" / "models"
+
+
 #: The folder of the built-in models (``omni3.xml``, ``omni4.xml``, ``scene.xml``).
-MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+MODELS_DIR = _models_dir()
 #: Built-in platform names and their vehicle files.
 BUILTIN_MODELS = {"omni3": "omni3.xml", "omni4": "omni4.xml"}
 #: The scene template every vehicle is compiled in, and the scenes for viewing each built-in platform.
