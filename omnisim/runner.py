@@ -74,12 +74,17 @@ def run_twin(scenario: Scenario, u_scale: float = 1.0) -> Trace:
 
 
 def run_physics(
-    scenario: Scenario, reference: Trace | None = None, progress: Progress | None = None
+    scenario: Scenario,
+    reference: Trace | None = None,
+    progress: Progress | None = None,
+    timings: dict[str, float] | None = None,
 ) -> tuple[Trace, Any]:
     """The physics loop of a scenario; with ``reference`` (a twin trace) the reference loop, else direct.
 
-    Returns the trace and the :class:`~omnisim.world.World` it ran in.
+    Returns the trace and the :class:`~omnisim.world.World` it ran in. ``timings``, if given, receives the wall
+    times [s] of the ``setup`` (world, field, buffers), the ``loop`` and the ``post``-processing (for benchmarks).
     """
+    started = time.perf_counter()
     from omnisim.mujoco_field import MujocoObstacleField  # mujoco only where the physics runs
     from omnisim.world import PhysicsOverrides, World
 
@@ -99,16 +104,18 @@ def run_physics(
     noise = np.array([spec.noise.position, spec.noise.position, spec.noise.heading])
     noisy = bool(np.any(noise > 0))
 
-    q_log = np.zeros((n_samples, 3))
-    qdot_log = np.zeros((n_samples, 3))
-    u_log = np.zeros((n_samples, n_wheels))
-    s_log = np.zeros((n_samples, n_wheels))
-    diag_log = np.zeros((n_samples, 4))  # V_c, U, N', ν
+    # the whole trace is allocated (np.full touches its pages) before the loop: memory stays flat during a run,
+    # and a duration too long for the machine fails at once rather than after an hour
+    q_log = np.full((n_samples, 3), 0.0)
+    qdot_log = np.full((n_samples, 3), 0.0)
+    u_log = np.full((n_samples, n_wheels), 0.0)
+    s_log = np.full((n_samples, n_wheels), 0.0)
+    diag_log = np.full((n_samples, 4), 0.0)  # V_c, U, N', ν
     dist_log = np.full((n_samples, n_con), math.inf)
     pp_log = np.full((n_samples, n_con, 2), math.nan)
     op_log = np.full((n_samples, n_con, 2), math.nan)
-    contact_log = np.zeros((n_samples, 2))  # contact (0/1), penetration depth [m]
-    wheel_log = np.zeros((n_samples, n_wheels))  # measured rim speeds ω·r [m/s]
+    contact_log = np.full((n_samples, 2), 0.0)  # contact (0/1), penetration depth [m]
+    wheel_log = np.full((n_samples, n_wheels), 0.0)  # measured rim speeds ω·r [m/s]
 
     if reference is not None:
         headroom = spec.controller.headroom * ctrl.u_max
@@ -119,6 +126,7 @@ def run_physics(
     error: str | None = None
     last = n_samples - 1
     report_every = max(1, n_samples // 100)
+    loop_started = time.perf_counter()
     for k in range(n_samples):
         t = float(times[k])
         q = world.pose()
@@ -155,6 +163,7 @@ def run_physics(
         if progress is not None and k % report_every == 0:
             progress(k / last)
     n = k + 1
+    loop_ended = time.perf_counter()
     clearance = exact_clearance(q_log[:n], None, CircleField(geometry, scenario.obstacles))
     trace = Trace(
         mode="physics",
@@ -187,6 +196,9 @@ def run_physics(
     trace.extra["velocity_error"] = trace.qdot - commanded_rates(geometry, trace.q[:, 2], trace.u)
     if progress is not None:
         progress(1.0)
+    if timings is not None:
+        ended = time.perf_counter()
+        timings.update(setup=loop_started - started, loop=loop_ended - loop_started, post=ended - loop_ended)
     return trace, world
 
 
