@@ -96,6 +96,10 @@ def execute(job: Job, progress: Any = None) -> Outcome:
     from omnisim.runner import run_scenario
     from omnisim.scenario import load_scenario
 
+    if job.record:  # a writer process imports Rerun while this one simulates (see omnisim.recording)
+        from omnisim.recording import prepare_recording
+
+        prepare_recording()
     scenario = load_scenario(job.path)
     if job.loop is not None:
         scenario = scenario.override(controller={"loop": job.loop})

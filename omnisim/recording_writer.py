@@ -1,0 +1,138 @@
+"""The recording writer: a child process that imports Rerun while the simulation runs, then logs recordings.
+
+``import rerun`` takes about half a second of CPU, a quarter of a whole ``omnisim run`` of a paper scenario; a thread
+cannot hide it (the import and the simulation loop both need the GIL), a second process can. :func:`start` launches
+``python -m omnisim.recording_writer``, which imports Rerun at once and then waits; :func:`write` hands it a
+:class:`~omnisim.recording.RecordingData` and a path, and returns when the recording is complete on disk.
+
+Protocol: pickles over the child's stdin and a private copy of its stdout (its fd 1 then points at stderr, so that
+nothing printed can corrupt the replies). A request is ``(data, path)``, a reply ``("ok", None)`` or
+``("error", message)``. End of input ends the child (at once: it has nothing left to finish); it ignores SIGINT, which the parent handles (a Ctrl-C while a
+recording is being written kills the child before the caller removes the temporary file).
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import os
+import pickle
+import signal
+import subprocess
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from omnisim.recording import RecordingData
+
+_writer: subprocess.Popen[bytes] | None = None
+
+
+def start() -> None:
+    """Launch the writer process if none is running (idempotent)."""
+    global _writer
+    if _writer is not None and _writer.poll() is None:
+        return
+    try:
+        _writer = subprocess.Popen(
+            [sys.executable, "-m", "omnisim.recording_writer"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            close_fds=True,
+        )
+    except OSError:  # no process could be started: the recording is written in this process instead
+        _writer = None
+        return
+    atexit.register(stop)
+
+
+def running() -> bool:
+    """Whether a writer process is up."""
+    return _writer is not None and _writer.poll() is None
+
+
+def write(data: RecordingData, path: Path) -> bool:
+    """Have the writer log ``data`` to ``path``; False when there is no writer (the caller writes it itself).
+
+    Raises:
+        RuntimeError: the writer could not write the recording (its message).
+    """
+    global _writer
+    w = _writer
+    if w is None or w.poll() is not None or w.stdin is None or w.stdout is None:
+        return False
+    try:
+        pickle.dump((data, str(path)), w.stdin, protocol=pickle.HIGHEST_PROTOCOL)
+        w.stdin.flush()
+        status, message = pickle.load(w.stdout)
+    except (BrokenPipeError, EOFError, OSError, pickle.UnpicklingError):
+        _kill()  # the writer died or garbled its reply: forget it; the caller writes in-process
+        return False
+    except BaseException:  # interrupted while the writer writes: stop it before the caller removes the file
+        _kill()
+        raise
+    if status != "ok":
+        raise RuntimeError(f"recording writer: {message}")
+    return True
+
+
+def stop(timeout: float = 5.0) -> None:
+    """End the writer: close its input and wait for it (killed after ``timeout`` [s])."""
+    global _writer
+    w, _writer = _writer, None
+    if w is None:
+        return
+    try:
+        if w.stdin is not None:
+            w.stdin.close()
+        w.wait(timeout=timeout)
+    except (OSError, subprocess.TimeoutExpired):
+        w.kill()
+        w.wait()
+    finally:
+        if w.stdout is not None:
+            w.stdout.close()
+
+
+def _kill() -> None:
+    global _writer
+    w, _writer = _writer, None
+    if w is not None:
+        w.kill()
+        w.wait()
+        for pipe in (w.stdin, w.stdout):
+            if pipe is not None:
+                with contextlib.suppress(OSError):
+                    pipe.close()
+
+
+def main() -> int:
+    """The child: import Rerun, then write each requested recording until end of input."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    replies = os.fdopen(os.dup(1), "wb")
+    os.dup2(2, 1)
+    import rerun  # noqa: F401  (the reason this process exists: import it while the parent simulates)
+
+    from omnisim.recording import log_recording
+
+    requests = sys.stdin.buffer
+    while True:
+        try:
+            data, path = pickle.load(requests)
+        except EOFError:
+            # every recording is complete on disk (flushed, closed, fsync'ed) before its reply: skip the interpreter's
+            # and Rerun's teardown, a tenth of a second that the parent would wait for
+            replies.close()
+            os._exit(0)
+        try:
+            log_recording(data, Path(path))
+            reply: tuple[str, str | None] = ("ok", None)
+        except Exception as exc:  # reported to the parent, which raises it
+            reply = ("error", f"{type(exc).__name__}: {exc}")
+        pickle.dump(reply, replies, protocol=pickle.HIGHEST_PROTOCOL)
+        replies.flush()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,213 @@
+"""Recordings read back: entity paths, one sample per trace sample, columns, atomic writes, the writer process."""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from omnisim import recording, recording_writer
+from omnisim.output import RECORDING_FILE, atomic_write
+from omnisim.recording import (
+    APPLICATION_ID,
+    TIMELINE,
+    active_segments,
+    trail_rows,
+    wheel_angles,
+    wheel_transforms,
+    write_recording,
+    yaw_quaternions,
+)
+from omnisim.runner import RunResult, run_scenario
+from omnisim.scenario import load_scenario
+
+rerun_chunk = pytest.importorskip("rerun.chunk")
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER4 = ROOT / "scenarios" / "paper" / "4-cluttered.yaml"
+
+
+def _run(mode: str, duration: float = 4.0) -> RunResult:
+    scenario = load_scenario(PAPER4).override(simulation={"duration": duration})
+    return run_scenario(scenario, mode)
+
+
+@pytest.fixture(scope="module")
+def both() -> RunResult:
+    return _run("both")
+
+
+@pytest.fixture(scope="module")
+def kinematic() -> RunResult:
+    return _run("kinematic", duration=2.0)
+
+
+class Contents:
+    """What a recording file holds: per entity, its static columns and its rows on ``sim_time`` per column."""
+
+    def __init__(self, path: Path) -> None:
+        reader = rerun_chunk.RrdReader(path)
+        (self.store,) = reader.recordings()
+        self.blueprints = reader.blueprints()
+        self.static: dict[str, set[str]] = defaultdict(set)
+        self.rows: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+        self.chunks: dict[str, int] = defaultdict(int)
+        for chunk in reader.store().stream():
+            names = set(chunk.to_record_batch().schema.names)
+            if chunk.is_static:
+                self.static[chunk.entity_path] |= names
+                continue
+            assert TIMELINE in chunk.timeline_names, chunk.entity_path
+            self.chunks[chunk.entity_path] += 1
+            for name in names:
+                self.rows[chunk.entity_path][name] += chunk.num_rows
+
+    @property
+    def paths(self) -> set[str]:
+        return set(self.static) | set(self.rows)
+
+    def samples(self, entity: str, column: str) -> int:
+        return self.rows[entity][column]
+
+
+@pytest.fixture(scope="module")
+def both_file(both, tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("rec") / RECORDING_FILE
+    write_recording(both, path)
+    return path
+
+
+def test_recording_holds_the_documented_entities_with_one_sample_per_trace_sample(both, both_file):
+    rec = Contents(both_file)
+    assert rec.store.application_id == APPLICATION_ID
+    assert len(rec.blueprints) == 1 and rec.blueprints[0].application_id == APPLICATION_ID
+    static = {
+        "/world", "/world/floor", "/world/obstacles", "/world/zones", "/world/goal", "/world/goal/heading",
+        "/world/physics/platform/outline", "/world/physics/platform/box", "/world/physics/platform/capsule",
+        "/world/physics/platform/mesh", "/world/physics/path", "/world/physics/snapshots",
+        "/world/twin/platform/outline", "/world/twin/path",
+    }  # fmt: skip
+    static |= {f"/world/physics/platform/wheel{i}/{k}" for i in (1, 2, 3) for k in ("cylinder", "ellipsoid")}
+    assert static <= set(rec.static), static - set(rec.static)
+    assert "/world/twin/platform/box" not in rec.paths  # the twin is drawn as its outline only
+
+    n_phys, n_twin = both.physics.n_samples, both.kinematic.n_samples
+    series = {
+        "/plots/e/physics": n_phys, "/plots/e/twin": n_twin, "/plots/u/physics": n_phys, "/plots/u/twin": n_twin,
+        "/plots/u/limits": n_phys, "/plots/V/physics": n_phys, "/plots/V/twin": n_twin,
+        "/plots/U/physics": n_phys, "/plots/U/twin": n_twin, "/plots/n_active/physics": n_phys,
+        "/plots/n_active/twin": n_twin, "/plots/clearance/physics": n_phys, "/plots/clearance/twin": n_twin,
+        "/plots/tracking": n_phys, "/plots/velocity_error/physics": n_phys,
+    }  # fmt: skip
+    for entity, n in series.items():
+        assert rec.samples(entity, "Scalars:scalars") == n, entity
+        assert rec.chunks[entity] == 1, f"{entity}: sent in {rec.chunks[entity]} chunks, not as one column batch"
+        assert {"SeriesLines:names", "SeriesLines:colors"} <= rec.static[entity], entity
+
+    moving = {"/world/physics/platform": n_phys, "/world/twin/platform": n_twin}
+    moving |= {f"/world/physics/platform/wheel{i}": n_phys for i in (1, 2, 3)}
+    for entity, n in moving.items():
+        assert rec.samples(entity, "Transform3D:translation") == n, entity
+        assert rec.samples(entity, "Transform3D:quaternion") == n, entity
+    for mode, n in (("physics", n_phys), ("twin", n_twin)):
+        assert rec.samples(f"/world/{mode}/constraints", "LineStrips3D:strips") == n
+        assert 2 <= rec.samples(f"/world/{mode}/trail", "LineStrips3D:strips") <= n
+
+
+def test_each_recording_has_its_own_id(both, tmp_path):
+    a, b = tmp_path / "a.rrd", tmp_path / "b.rrd"
+    write_recording(both, a)
+    write_recording(both, b)
+    ids = {Contents(p).store.recording_id for p in (a, b)}
+    assert len(ids) == 2
+
+
+def test_kinematic_only_run_draws_the_platform_on_the_twin(kinematic, tmp_path):
+    assert kinematic.physics is None and kinematic.model is None
+    path = tmp_path / RECORDING_FILE
+    write_recording(kinematic, path)
+    rec = Contents(path)
+    assert not any(p.startswith("/world/physics") or p.endswith("/physics") for p in rec.paths)
+    assert "/plots/tracking" not in rec.paths and "/plots/velocity_error/physics" not in rec.paths
+    assert {"/world/twin/platform/box", "/world/twin/platform/wheel1/ellipsoid"} <= set(rec.static)
+    n = kinematic.kinematic.n_samples
+    for entity in ("/plots/e/twin", "/plots/u/twin", "/plots/u/limits", "/plots/V/twin", "/plots/n_active/twin"):
+        assert rec.samples(entity, "Scalars:scalars") == n, entity
+    assert rec.samples("/world/twin/platform/wheel2", "Transform3D:quaternion") == n
+
+
+def test_an_interrupted_write_leaves_neither_recording_nor_temporary_file(both, tmp_path, monkeypatch):
+    def boom(*_args, **_kwargs):
+        raise RuntimeError("interrupted while logging the plots")
+
+    monkeypatch.setattr(recording, "_log_plots", boom)
+    target = tmp_path / "run" / RECORDING_FILE
+    with pytest.raises(RuntimeError, match="interrupted"):
+        atomic_write(target, lambda tmp: write_recording(both, tmp))
+    assert list((tmp_path / "run").iterdir()) == []
+
+
+def test_the_writer_process_writes_the_same_recording(both, tmp_path):
+    recording.prepare_recording()
+    try:
+        assert recording_writer.running()
+        path = tmp_path / RECORDING_FILE
+        atomic_write(path, lambda tmp: write_recording(both, tmp))
+        rec = Contents(path)
+        assert rec.samples("/plots/e/physics", "Scalars:scalars") == both.physics.n_samples
+        assert sorted(p.name for p in tmp_path.iterdir()) == [RECORDING_FILE]
+        # a failure in the writer comes back as an error, and the caller's temporary file is removed
+        with pytest.raises(RuntimeError, match="recording writer"):
+            atomic_write(tmp_path / "x" / RECORDING_FILE, lambda tmp: recording_writer.write(None, tmp))  # type: ignore[arg-type]
+        assert list((tmp_path / "x").iterdir()) == []
+        assert recording_writer.running()  # still serving
+    finally:
+        recording_writer.stop()
+    assert not recording_writer.running()
+    # without a writer, the same call writes in this process
+    assert recording_writer.write(None, tmp_path / "y.rrd") is False  # type: ignore[arg-type]
+
+
+# --- the numpy helpers ---------------------------------------------------------------------------------------------
+def test_yaw_quaternions_are_xyzw_about_z():
+    q = yaw_quaternions(np.array([0.0, math.pi / 2, math.pi]))
+    np.testing.assert_allclose(q[0], [0, 0, 0, 1])
+    np.testing.assert_allclose(q[1], [0, 0, math.sqrt(0.5), math.sqrt(0.5)])
+    np.testing.assert_allclose(q[2], [0, 0, 1, 0], atol=1e-12)
+
+
+def test_wheel_angles_integrate_held_rates():
+    t = np.array([0.0, 0.1, 0.2, 0.4])
+    rates = np.array([[10.0], [-5.0], [1.0], [99.0]])  # the last rate is never held
+    np.testing.assert_allclose(wheel_angles(t, rates)[:, 0], [0.0, 1.0, 0.5, 0.7])
+
+
+def test_wheel_transforms_turn_about_the_hinge_through_its_pivot(both):
+    from omnisim.platform_visual import Part
+
+    part = Part("wheel1", "chassis", np.array([1.0, 0, 0]), np.array([0, 0, 0, 1.0]), np.array([1.0, 0, 0]),
+                np.array([0, 0.5, 0]), (), None)  # fmt: skip
+    trans, quat = wheel_transforms(part, np.array([0.0, math.pi]))
+    np.testing.assert_allclose(trans[0], [1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(trans[1], [1, 1.0, 0], atol=1e-12)  # a half turn about x through (0, 0.5, 0)
+    np.testing.assert_allclose(np.abs(quat[1]), [1, 0, 0, 0], atol=1e-12)
+
+
+def test_active_segments_only_within_epsilon_and_with_points(both):
+    tr = both.physics
+    seg, counts = active_segments(tr, 1.0, z=0.1)
+    expect = (tr.distance <= 1.0) & np.isfinite(tr.platform_point).all(axis=2)
+    assert counts.tolist() == expect.sum(axis=1).tolist() and seg.shape == (int(expect.sum()), 2, 3)
+    assert np.all(seg[:, :, 2] == 0.1) and np.isfinite(seg).all()
+    rows, cols = np.nonzero(expect)
+    np.testing.assert_array_equal(seg[:, 0, :2], tr.platform_point[rows, cols])
+
+
+def test_trail_rows_end_on_the_last_sample():
+    q = np.column_stack([np.arange(1001.0), np.zeros(1001), np.zeros(1001)])
+    idx, strips = trail_rows(q, rows=100)
+    assert idx[-1] == 1000 and len(strips) == len(idx) and strips[-1][-1][0] == 1000.0
+    assert all(len(s) >= 2 for s in strips) and len(idx) <= 102
