@@ -7,8 +7,9 @@ cannot hide it (the import and the simulation loop both need the GIL), a second 
 
 Protocol: pickles over the child's stdin and a private copy of its stdout (its fd 1 then points at stderr, so that
 nothing printed can corrupt the replies). A request is ``(data, path)``, a reply ``("ok", None)`` or
-``("error", message)``. End of input ends the child (at once: it has nothing left to finish); it ignores SIGINT, which the parent handles (a Ctrl-C while a
-recording is being written kills the child before the caller removes the temporary file).
+``("error", message)``. End of input ends the child, at once (it has nothing left to finish). It ignores SIGINT,
+which the parent handles: a Ctrl-C while a recording is being written kills the child before the caller removes the
+temporary file.
 """
 
 from __future__ import annotations
