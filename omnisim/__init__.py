@@ -18,6 +18,17 @@ from omnisim.vehicle import VehicleGeometry
 
 __version__ = "0.1.0"
 
+
+def _register_envs() -> None:
+    """Register ``omnisim/OmniNav-v0`` by entry-point string: gymnasium is imported, mujoco is not."""
+    from gymnasium.envs.registration import register, registry
+
+    if "omnisim/OmniNav-v0" not in registry:
+        register(id="omnisim/OmniNav-v0", entry_point="omnisim.env:OmniNavEnv", max_episode_steps=1000)
+
+
+_register_envs()
+
 __all__ = [
     "ControllerError",
     "GeometryError",

@@ -1,0 +1,307 @@
+"""The Gymnasium environment omnisim/OmniNav-v0: API checks, determinism, spaces, tasks, termination, rendering."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import textwrap
+import warnings
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import omnisim  # noqa: F401  (registers the environment)
+from omnisim.env import (
+    ENV_ID,
+    ObservationLayout,
+    OmniNavEnv,
+    Task,
+    TaskDistribution,
+    _inradius,
+    draw_task,
+    free_path,
+    make_env,
+)
+from omnisim.errors import ControllerError, GeometryError, RenderError, ScenarioError
+from omnisim.obstacles import Circle, CircleField
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = ROOT / "scenarios" / "paper"
+
+
+@pytest.fixture(scope="module")
+def env() -> gym.Env:
+    e = make_env()
+    yield e
+    e.close()
+
+
+def _python(code: str, **env_vars: str) -> subprocess.CompletedProcess:
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL")}
+    env.update(env_vars)
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, env=env, timeout=120
+    )
+
+
+def test_import_registers_without_mujoco() -> None:
+    out = _python(
+        """
+        import sys, omnisim, gymnasium
+        print("mujoco" in sys.modules, "omnisim/OmniNav-v0" in gymnasium.registry)
+        print(gymnasium.spec("omnisim/OmniNav-v0").max_episode_steps)
+        """
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "True", "1000"]
+
+
+def test_make_gives_the_documented_env(env: gym.Env) -> None:
+    base = env.unwrapped
+    assert isinstance(base, OmniNavEnv)
+    assert env.spec.id == ENV_ID and env.spec.max_episode_steps == 1000
+    assert base.frame_skip == 10 and base.dt == pytest.approx(0.02) and base.max_steps == 1000
+    assert base.u_max == 1.5 and base.gains == (8.0, 10.0, 10.0) and base.epsilon == 1.0
+    # c: the bound (14) for the worst drawn task, D = 10 m along λ2 = 10 and |e_θ| = π
+    assert base.penalty.c == math.floor(0.5 * (10 * 100 + 10 * math.pi**2) / 0.81) + 1 == 679
+    assert base.geometry.n_wheels == 3 and base.layout == ObservationLayout(9)
+
+
+def test_gymnasium_check_env_passes_without_warnings() -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    e = gym.make(ENV_ID)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        # rendering needs an OpenGL context, which this process may not have: tested in a subprocess below
+        check_env(e.unwrapped, skip_render_check=True)
+    e.close()
+
+
+def test_sb3_check_env_passes_without_warnings() -> None:
+    pytest.importorskip("stable_baselines3", reason="the learn extra (stable-baselines3) is not installed")
+    from stable_baselines3.common.env_checker import check_env
+
+    e = gym.make(ENV_ID)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(e.unwrapped, warn=True)
+    e.close()
+
+
+def _episode(e: gym.Env, seed: int, actions: np.ndarray) -> list:
+    obs, info = e.reset(seed=seed)
+    out = [(obs, info)]
+    for a in actions:
+        obs, reward, term, trunc, info = e.step(a)
+        out.append((obs, reward, term, trunc, info))
+        if term or trunc:
+            break
+    return out
+
+
+def _assert_identical(a: list, b: list) -> None:
+    assert len(a) == len(b)
+    for x, y in zip(a, b, strict=True):
+        assert np.array_equal(x[0], y[0])  # observation, exactly
+        assert x[1:] == y[1:]  # reward, terminated, truncated, info: exactly equal
+
+
+def test_same_seed_same_actions_identical_episodes() -> None:
+    actions = np.random.default_rng(7).uniform(-1, 1, (1000, 3)).astype(np.float32)
+    e1, e2 = make_env(), make_env()
+    first = _episode(e1, 11, actions)
+    e2.reset(seed=3)  # another task first: nothing of it may leak into the next episode
+    for a in actions[:50]:
+        e2.step(a)
+    second = _episode(e2, 11, actions)
+    again = _episode(e1, 11, actions)
+    _assert_identical(first, second)
+    _assert_identical(first, again)
+    assert len(first) > 100
+    other = _episode(e1, 12, actions)
+    assert not np.array_equal(first[0][0], other[0][0])  # a different seed is a different task
+
+
+def test_spaces_and_observation_contents(env: gym.Env) -> None:
+    base = env.unwrapped
+    assert env.action_space == gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
+    space = env.observation_space
+    assert space.dtype == np.float64 and space.shape == (8 + 4 * 9,)
+    assert np.all(np.isfinite(space.low)) and np.all(np.isfinite(space.high))
+    lay = base.layout
+    rng = np.random.default_rng(0)
+    obs, _ = env.reset(seed=5)
+    seen_near = 0
+    for _ in range(400):
+        obs, _, term, trunc, info = env.step(np.array([0.9, -0.6, 0.2]) + 0.3 * rng.uniform(-1, 1, 3))
+        assert obs in space
+        q = base.world.pose()
+        np.testing.assert_array_equal(obs[lay.ERROR], q - base.goal)
+        assert obs[lay.SIN] == math.sin(q[2]) and obs[lay.COS] == math.cos(q[2])
+        np.testing.assert_allclose(obs[lay.RATE], base.world.pose_rate())
+        dist, grad = lay.constraints(obs)
+        assert np.all(np.diff(dist) >= 0)  # nearest first
+        far = dist >= base.sensor_range
+        assert np.all(dist[far] == base.sensor_range) and np.all(grad[far] == 0)
+        near = ~far
+        if near.any():
+            seen_near += 1
+            np.testing.assert_allclose(np.hypot(grad[near, 0], grad[near, 1]), 1.0, atol=1e-9)  # unit normals
+            assert info["min_clearance"] == dist[0]
+        else:
+            assert info["min_clearance"] == base.sensor_range
+        assert info["n_active"] == int(np.count_nonzero(dist <= base.epsilon))
+        if term or trunc:
+            break
+    assert seen_near > 0
+
+
+def test_drawn_tasks_follow_the_documented_distribution(env: gym.Env) -> None:
+    base = env.unwrapped
+    g, eps, dist = base.geometry, base.epsilon, base.task_distribution
+    big_r, r_in = g.circumradius, _inradius(g)
+    assert r_in == pytest.approx(0.5) and big_r == pytest.approx(1.0)
+    for seed in range(25):
+        env.reset(seed=seed)
+        t = base.task
+        start, goal = np.array(t.start), np.array(t.goal)
+        length = math.dist(start[:2], goal[:2])
+        assert 6.0 <= length <= 10.0 and np.all(np.abs(goal[:2]) <= 2.0)
+        assert -math.pi <= goal[2] <= math.pi and abs(start[2] - goal[2]) <= math.pi
+        assert len(t.obstacles) == 3 and all(0.5 <= c.radius <= 1.5 for c in t.obstacles)
+        for i, a in enumerate(t.obstacles):
+            for b in t.obstacles[i + 1 :]:
+                assert math.dist(a.center, b.center) >= a.radius + b.radius + dist.min_gap
+        field = CircleField(g, t.obstacles)
+        for q in (start, goal):  # every zone clear of the platform by the margin
+            assert field.evaluate(q).min_distance() >= eps + dist.margin
+        # the first obstacle blocks: across the straight corridor, and on the path of the constraint-free law (7)
+        blocker = t.obstacles[0]
+        d = (goal[:2] - start[:2]) / length
+        rel = np.asarray(blocker.center) - start[:2]
+        assert abs(d[0] * rel[1] - d[1] * rel[0]) < blocker.radius + r_in
+        assert 0.0 < rel @ d < length
+        path = free_path(g, t.start, t.goal, base.u_max, base.gains)
+        assert CircleField(g, (blocker,)).evaluate_many(path)[0].min() < 0.0
+
+
+def test_task_draws_come_from_the_seed() -> None:
+    from omnisim.vehicle import VehicleGeometry
+
+    g = VehicleGeometry.regular(3, 1.0, 0.1)
+    dist = TaskDistribution(block="corridor")
+    assert draw_task(np.random.default_rng(3), dist, g, 1.0) == draw_task(np.random.default_rng(3), dist, g, 1.0)
+    assert draw_task(np.random.default_rng(3), dist, g, 1.0) != draw_task(np.random.default_rng(4), dist, g, 1.0)
+    free = draw_task(np.random.default_rng(3), TaskDistribution(n_obstacles=0), g, 1.0)
+    assert free.obstacles == ()
+    with pytest.raises(GeometryError, match="block"):
+        TaskDistribution(block="wall")
+
+
+def test_success_terminates_with_the_bonus() -> None:
+    e = make_env(n_obstacles=0)
+    _, info = e.reset(seed=0, options={"task": Task((1.0, 2.0, 0.3), (1.0, 2.0, 0.3))})
+    assert info["distance_to_goal"] == 0.0
+    _, reward, term, trunc, info = e.step(np.zeros(3, dtype=np.float32))
+    assert term and not trunc and info["is_success"] and not info["collided"]
+    assert info["reward_success"] == 10.0 and reward > 9.9
+    e.close()
+
+
+def test_collision_terminates_with_the_penalty_and_cost() -> None:
+    e = make_env(n_obstacles=1)
+    base = e.unwrapped
+    task = Task((0.0, 0.0, 0.0), (8.0, 0.0, 0.0), (Circle((2.6, 0.0), 1.0),))
+    e.reset(seed=0, options={"task": task})
+    forward = (base.geometry.wheel_matrix_body() @ np.array([1.4, 0.0, 0.0]) / base.u_max).astype(np.float32)
+    for _ in range(300):
+        _, reward, term, _, info = e.step(forward)
+        if term:
+            break
+    assert term and info["collided"] and not info["is_success"]
+    assert info["cost"] == 1.0 and info["reward_collision"] == -20.0 and reward < -19.0
+    assert info["min_clearance"] < 0.2
+    e.close()
+
+
+def test_a_scenario_sets_the_task_rate_and_limit() -> None:
+    e = make_env(scenario=PAPER / "5-one-obstacle.yaml")
+    base = e.unwrapped
+    assert base.control_rate == 100.0 and base.frame_skip == 5 and base.timestep == 0.002
+    assert e.spec.max_episode_steps == base.max_steps == 2000
+    assert base.penalty.c == 312.0 and base.gains == (13.0, 10.0, 10.0)
+    assert base.success_criteria.position == 0.02 and base.success_criteria.heading == 0.02
+    obs, info = e.reset(seed=1)
+    np.testing.assert_allclose(obs[:3], np.array([5.0, 3.0, 3.0]), atol=1e-3)
+    assert info["task"]["obstacles"] == [{"center": [2.706, 1.624], "radius": 1.0}]
+    e.close()
+
+
+def test_bad_input_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(GeometryError, match="whole number"):
+        OmniNavEnv(control_rate=30.0)
+    with pytest.raises(GeometryError, match="n_obstacles"):
+        OmniNavEnv(n_obstacles=-1)
+    with pytest.raises(RenderError, match="render_mode"):
+        OmniNavEnv(render_mode="human")
+    text = (PAPER / "5-one-obstacle.yaml").read_text().replace("rate: 100", "rate: 100\n  soft_start: {c1: 2.0}")
+    (tmp_path / "soft.yaml").write_text(text)
+    with pytest.raises(ScenarioError, match="soft_start"):
+        OmniNavEnv(scenario=tmp_path / "soft.yaml")
+    e = OmniNavEnv(n_obstacles=0)
+    e.reset(seed=0)
+    with pytest.raises(ControllerError, match="finite"):
+        e.step(np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(ValueError):
+        e.step(np.zeros(4))
+
+
+def test_render_without_gl_context_is_a_render_error() -> None:
+    out = _python(
+        """
+        import omnisim
+        from omnisim.env import make_env
+        from omnisim.errors import RenderError
+        env = make_env(render_mode="rgb_array", n_obstacles=1)
+        env.reset(seed=0)
+        try:
+            env.render()
+        except RenderError as exc:
+            print("RenderError:", exc)
+        else:
+            print("rendered")
+        """,
+        MUJOCO_GL="glfw",  # GLFW with no display: no context can be made
+    )
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("RenderError: OmniNav: cannot render"), out.stdout
+    assert "MUJOCO_GL=glfw" in out.stdout and "MUJOCO_GL=egl" in out.stdout
+
+
+def test_render_rgb_array_where_egl_works() -> None:
+    out = _python(
+        """
+        import numpy as np, omnisim
+        from omnisim.env import make_env
+        from omnisim.errors import RenderError
+        env = make_env(render_mode="rgb_array", width=160, height=120)
+        env.reset(seed=0)
+        try:
+            img = env.render()
+        except RenderError as exc:
+            print("skip", exc)
+        else:
+            print(img.shape, img.dtype, int(img.std() > 5))
+        env.close()
+        """,
+        MUJOCO_GL="egl",
+    )
+    assert out.returncode == 0, out.stderr
+    if out.stdout.startswith("skip"):
+        pytest.skip(f"no EGL here: {out.stdout.strip()}")
+    assert out.stdout.split() == ["(120,", "160,", "3)", "uint8", "1"]
