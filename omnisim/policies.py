@@ -1,0 +1,243 @@
+"""Policies for ``omnisim/OmniNav-v0``, all with Stable-Baselines3's ``predict(obs, deterministic=True)``.
+
+- :class:`LyapunovPolicy`: the paper's law (11), ``u = -u_max f(Jᵀ(λe + ∂U/∂q))``, computed by
+  :class:`omnisim.control.LyapunovController` from the observation alone (the pose error, sin/cos of the heading
+  and the observed constraints), with the environment's u_max, λ, penalty (c, ε) and platform geometry;
+- :class:`RandomPolicy`: uniform actions from its own seeded generator;
+- :class:`ZeroPolicy`: all wheels stopped;
+- :class:`SB3Policy`: a saved Stable-Baselines3 model (the ``learn`` extra).
+
+:func:`make_policy` builds one from a name: ``lyapunov``, ``random``, ``zero`` or ``sb3:PATH.zip``.
+"""
+
+from __future__ import annotations
+
+import math
+import zipfile
+from pathlib import Path
+from typing import Any, Protocol
+
+import gymnasium as gym
+import numpy as np
+
+from omnisim.control import LyapunovController
+from omnisim.errors import OmnisimError
+from omnisim.obstacles import Constraints
+
+POLICY_NAMES = ("lyapunov", "random", "zero", "sb3:PATH.zip")
+
+
+class Policy(Protocol):
+    """What :mod:`omnisim.evaluation` needs: SB3's ``predict``, and ``reset`` at the start of an episode."""
+
+    name: str
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]: ...
+
+    def reset(self, seed: int | None = None) -> None: ...
+
+
+class LyapunovPolicy:
+    """Law (11) as a policy of the observation alone, built from the environment's spaces and parameters.
+
+    Args:
+        env: an OmniNav environment (wrapped or not); its ``unwrapped`` gives u_max, λ, the penalty (c, ε), the
+            platform geometry and the observation layout.
+        dtype: the dtype of the returned action. float64 (default) makes ``action · u_max`` law (11) to rounding
+            (the environment uses float64 actions as given); float32 is the action space's own dtype.
+
+    The controller is :class:`omnisim.control.LyapunovController`, the one the twin and the physics loop use. From
+    the observation: the heading θ = atan2(sin θ, cos θ) (J depends on θ only through them), e = observation[0:3],
+    so the controller is evaluated at q = (e_x, e_y, θ) with the goal (0, 0, θ - e_θ); the constraints are the
+    observed rows (padded rows read c = sensor range > ε: inactive, no contribution).
+    """
+
+    name = "lyapunov"
+
+    def __init__(self, env: gym.Env, dtype: type = np.float64) -> None:
+        base = env.unwrapped
+        for attr in ("u_max", "gains", "penalty", "geometry", "layout"):
+            if not hasattr(base, attr):
+                raise OmnisimError(
+                    f"LyapunovPolicy: the environment {base!r} is not an OmniNav environment (no {attr})"
+                )
+        self.u_max = float(base.u_max)
+        self.gains = tuple(base.gains)
+        self.penalty = base.penalty
+        self.geometry = base.geometry
+        self.layout = base.layout
+        self.dtype = np.dtype(dtype)
+        self._nan = np.full((self.layout.n_constraints, 2), math.nan)
+        self.last_output = None
+
+    def reset(self, seed: int | None = None) -> None:
+        """Nothing to reset (the law is memoryless)."""
+
+    def control(self, observation: np.ndarray):
+        """The :class:`~omnisim.control.ControlOutput` of law (11) at this observation (u in m/s)."""
+        obs = np.asarray(observation, dtype=np.float64)
+        lay = self.layout
+        e = obs[lay.ERROR]
+        theta = math.atan2(float(obs[lay.SIN]), float(obs[lay.COS]))
+        dist, grad = lay.constraints(obs)
+        constraints = Constraints(dist.copy(), grad.copy(), self._nan, self._nan) if lay.n_constraints else None
+        ctrl = LyapunovController(
+            self.geometry, (0.0, 0.0, theta - float(e[2])), self.u_max, self.gains, penalty=self.penalty
+        )
+        return ctrl(np.array((float(e[0]), float(e[1]), theta)), 0.0, constraints)
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        """The action u / u_max of law (11) (a batch of observations gives a batch of actions)."""
+        obs = np.asarray(observation, dtype=np.float64)
+        if obs.ndim == 2:
+            return np.stack([self.predict(o)[0] for o in obs]), state
+        out = self.control(obs)
+        self.last_output = out
+        return (out.u / self.u_max).astype(self.dtype), state
+
+
+class RandomPolicy:
+    """Actions uniform in [-1, 1]^wheels from its own generator (seeded by :meth:`reset`)."""
+
+    name = "random"
+
+    def __init__(self, env: gym.Env, seed: int | None = None) -> None:
+        self._shape = env.action_space.shape
+        self._rng = np.random.default_rng(seed)
+
+    def reset(self, seed: int | None = None) -> None:
+        """Reseed the generator (the evaluation seeds it with the episode's seed)."""
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        obs = np.asarray(observation)
+        shape = (obs.shape[0], *self._shape) if obs.ndim == 2 else self._shape
+        return self._rng.uniform(-1.0, 1.0, shape).astype(np.float32), state
+
+
+class ZeroPolicy:
+    """Every wheel stopped: the baseline of doing nothing."""
+
+    name = "zero"
+
+    def __init__(self, env: gym.Env) -> None:
+        self._shape = env.action_space.shape
+
+    def reset(self, seed: int | None = None) -> None:
+        """Nothing to reset."""
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        obs = np.asarray(observation)
+        shape = (obs.shape[0], *self._shape) if obs.ndim == 2 else self._shape
+        return np.zeros(shape, dtype=np.float32), state
+
+
+def _sb3() -> Any:
+    try:
+        import stable_baselines3
+    except ImportError:
+        raise OmnisimError(
+            "Stable-Baselines3 is not installed: install the learn extra (pip install 'omnisim[learn]'; "
+            "torch==2.13.0 takes the CPU build)"
+        ) from None
+    return stable_baselines3
+
+
+def sb3_algorithm(path: Path) -> str:
+    """The SB3 algorithm that saved a model (``"SAC"``, ``"PPO"``, ``"TD3"``, ``"A2C"``).
+
+    From the ``PATH.json`` that ``omnisim train`` writes beside the model if there is one, else from the
+    hyper-parameters stored in the zip's ``data`` (``target_entropy``: SAC, ``clip_range``: PPO,
+    ``target_policy_noise``: TD3, ``normalize_advantage`` without ``clip_range``: A2C).
+    """
+    import json
+
+    sidecar = path.with_suffix(".json")
+    if sidecar.is_file():
+        try:
+            algo = str(json.loads(sidecar.read_text(encoding="utf-8")).get("algorithm", "")).upper()
+        except (OSError, ValueError, AttributeError):
+            algo = ""
+        if algo in ("SAC", "PPO", "TD3", "A2C"):
+            return algo
+    try:
+        with zipfile.ZipFile(path) as zf:
+            data = json.loads(zf.read("data"))
+    except FileNotFoundError:
+        raise OmnisimError(f"{path}: no such model file") from None
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError) as exc:
+        raise OmnisimError(f"{path}: not a saved Stable-Baselines3 model ({exc})") from None
+    if "target_entropy" in data:
+        return "SAC"
+    if "clip_range" in data:
+        return "PPO"
+    if "target_policy_noise" in data:
+        return "TD3"
+    if "normalize_advantage" in data:
+        return "A2C"
+    raise OmnisimError(f"{path}: cannot tell which Stable-Baselines3 algorithm saved this model")
+
+
+class SB3Policy:
+    """A saved Stable-Baselines3 model as a policy.
+
+    Args:
+        path: the ``.zip`` written by ``model.save`` (``omnisim train`` writes one).
+        env: the environment it will act in; its observation and action spaces must match the model's.
+
+    Raises:
+        OmnisimError: Stable-Baselines3 missing, a missing or unreadable file, or spaces that do not match.
+    """
+
+    def __init__(self, path: str | Path, env: gym.Env) -> None:
+        sb3 = _sb3()
+        self.path = Path(path)
+        self.name = f"sb3:{self.path}"
+        algo = sb3_algorithm(self.path)
+        cls = getattr(sb3, algo)
+        self.algorithm = algo
+        self.model = cls.load(str(self.path), device="cpu")
+        obs_space, act_space = self.model.observation_space, self.model.action_space
+        if obs_space.shape != env.observation_space.shape or act_space.shape != env.action_space.shape:
+            raise OmnisimError(
+                f"{self.path}: the model was trained for observations {obs_space.shape} and actions "
+                f"{act_space.shape}; this environment has {env.observation_space.shape} and "
+                f"{env.action_space.shape} (train it with the same --obstacles/--scenario)"
+            )
+
+    def reset(self, seed: int | None = None) -> None:
+        """Nothing to reset (feed-forward policies)."""
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        action, state = self.model.predict(
+            observation, state=state, episode_start=episode_start, deterministic=deterministic
+        )
+        return action, state
+
+
+def make_policy(name: str, env: gym.Env, seed: int | None = None) -> Policy:
+    """The policy called ``name`` (``lyapunov``, ``random``, ``zero``, ``sb3:PATH.zip``) for ``env``.
+
+    Raises:
+        OmnisimError: an unknown name (the message lists the known ones).
+    """
+    if name == "lyapunov":
+        return LyapunovPolicy(env)
+    if name == "random":
+        return RandomPolicy(env, seed)
+    if name == "zero":
+        return ZeroPolicy(env)
+    if name.startswith("sb3:") and len(name) > 4:
+        return SB3Policy(name[4:], env)
+    raise OmnisimError(f"unknown policy {name!r}; known: {', '.join(POLICY_NAMES)}")
