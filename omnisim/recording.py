@@ -433,7 +433,7 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
 
     segments, counts = active_segments(tr, tr.info.get("epsilon", data.epsilon), z_sides)  # type: ignore[arg-type]
     rec.log(
-        f"{base}/constraints", rr.LineStrips3D.from_fields(colors=[CONSTRAINT_COLOR[mode]], radii=0.035), static=True
+        f"{base}/constraints", rr.LineStrips3D.from_fields(colors=[CONSTRAINT_COLOR[mode]], radii=0.05), static=True
     )
     rec.send_columns(
         f"{base}/constraints",
@@ -624,18 +624,19 @@ def scene_camera(data: RecordingData) -> tuple[np.ndarray, np.ndarray]:
     if side[1] > 0:  # the south side of the line, whichever way it runs
         side = -side
     horizontal = 0.85 * d + 0.5 * side
-    eye = target + np.concatenate([0.78 * span * horizontal / np.hypot(*horizontal), [0.55 * span]])
+    target[:2] += 0.2 * (data.goal[:2] - target[:2])  # the goal is nearest the eye: keep it in the picture
+    eye = target + np.concatenate([0.64 * span * horizontal / np.hypot(*horizontal), [0.45 * span]])
     return eye, target
 
 
 def blueprint(data: RecordingData) -> Any:
     """The default layout: the 3D scene beside a grid laid out like the paper's figures.
 
-    Left, the 3D scene (the platform among the obstacles, both trajectories, the active constraints), seen from the
-    side of the start-goal line. Right, a 3-column grid: the top-view trajectory (the outline every second), the pose
-    errors, the rim speeds with ±u_max; V_c, U, N'; the clearance, the tracking error and the velocity error (views
-    without data, e.g. tracking in a one-mode run, are left out). Each plot's y range is fixed to its data. The time
-    panel is collapsed to its play bar, paused at the start.
+    Left (45 %), the 3D scene: the platform among the obstacles, both trajectories, the active constraints, seen from
+    beyond the goal. Right, a 3-column grid like the paper's figures: the top-view trajectory (the outline every
+    second), the errors e, the controls u with ±u_max; V_c, U, N'; the clearance, the tracking error (physics against
+    the twin) and the velocity error (views without data, e.g. tracking in a one-mode run, are left out). Each plot's
+    y range is fixed to its data. The time panel is collapsed to its play bar, paused at the start.
     """
     import rerun.blueprint as rrb
 
@@ -678,20 +679,20 @@ def blueprint(data: RecordingData) -> Any:
 
     cells = [
         top,
-        ts("Pose error e = q − q_f [m, rad]", "plots/e"),
-        ts("Rim speeds u [m/s], ±u_max", "plots/u"),
-        ts("Lyapunov function V_c", "plots/V"),
+        ts("Errors e = q − q_f", "plots/e"),
+        ts("Controls u [m/s]", "plots/u"),
+        ts("Lyapunov V_c", "plots/V"),
         ts("Penalty U", "plots/U"),
         ts("Active constraints N'", "plots/n_active"),
     ]
     if data.obstacles.size:
         cells.append(ts("Min clearance [m]", "plots/clearance"))
     if "plots/tracking" in ranges:
-        cells.append(ts("Tracking error physics − twin", "plots/tracking"))
+        cells.append(ts("Tracking error", "plots/tracking"))
     if "plots/velocity_error" in ranges:
-        cells.append(ts("Velocity error q̇ − J u", "plots/velocity_error"))
+        cells.append(ts("Velocity error q̇ − Ju", "plots/velocity_error"))
     return rrb.Blueprint(
-        rrb.Horizontal(scene, rrb.Grid(*cells, grid_columns=3), column_shares=[2, 3]),
+        rrb.Horizontal(scene, rrb.Grid(*cells, grid_columns=3), column_shares=[9, 11]),
         rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
         rrb.TimePanel(state="collapsed", timeline=TIMELINE, play_state="paused"),
