@@ -1,0 +1,121 @@
+"""omnisim eval: the failure classification, same seeds for every policy, the table and the JSON."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from omnisim.cli import main
+from omnisim.env import make_env
+from omnisim.evaluation import Classification, classify, evaluate, format_table, summarize
+from omnisim.policies import LyapunovPolicy, RandomPolicy, ZeroPolicy
+
+PAPER = Path(__file__).resolve().parent.parent / "scenarios" / "paper"
+DT = 0.02
+
+
+def _series(speed: list[float], distance: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return np.array(speed), np.zeros(len(speed)), np.array(distance)
+
+
+def test_classification_rules() -> None:
+    n = 1000
+    info = {"is_success": False, "collided": False, "error": ""}
+    # stopped for the last 1.5 s, away from the goal: stuck
+    v, w, d = _series([1.0] * (n - 80) + [0.01] * 80, list(np.linspace(8, 3, n)))
+    assert classify(info, False, v, w, d, DT) == ("stuck", True)
+    # one fast sample in the last 1.5 s: not stopped
+    v2 = v.copy()
+    v2[-10] = 0.2
+    assert classify(info, False, v2, w, d, DT)[0] == "timeout"
+    # spinning in place is not stopped either
+    w2 = np.zeros(n)
+    w2[-80:] = 1.0
+    assert classify(info, False, v, w2, d, DT)[0] == "timeout"
+    # moving and still getting closer over the last 5 s: a time-out with progress
+    v, w, d = _series([0.5] * n, list(np.linspace(8, 1, n)))
+    assert classify(info, False, v, w, d, DT) == ("timeout", False)
+    # moving about one place for the last 5 s (best distance not improved by 0.1 m): no progress
+    d = np.concatenate([np.linspace(8, 3, n - 250), 3.0 + 0.3 * np.abs(np.sin(np.arange(250) / 7.0))])
+    assert classify(info, False, v, w, d, DT) == ("timeout", True)
+    assert classify({**info, "is_success": True}, True, v, w, d, DT) == ("success", False)
+    assert classify({**info, "collided": True}, True, v, w, d, DT) == ("collided", False)
+    assert classify({**info, "error": "the pose is not finite"}, True, v, w, d, DT) == ("error", False)
+    with pytest.raises(ValueError, match="stop_speed"):
+        Classification(stop_speed=0.0)
+
+
+def test_every_policy_runs_the_same_tasks() -> None:
+    env = make_env()
+    tasks = []
+    original_reset = env.reset
+
+    def reset(**kw):
+        out = original_reset(**kw)
+        tasks.append((kw["seed"], env.unwrapped.task))
+        return out
+
+    env.reset = reset
+    policies = {"zero": ZeroPolicy(env), "lyapunov": LyapunovPolicy(env), "random": RandomPolicy(env)}
+    records = evaluate(env, policies, [4, 9])
+    assert [(r.policy, r.seed) for r in records] == [(p, s) for p in policies for s in (4, 9)]
+    by_seed = {}
+    for seed, task in tasks:
+        by_seed.setdefault(seed, []).append(task)
+    assert all(len(ts) == 3 and ts[0] == ts[1] == ts[2] for ts in by_seed.values())
+    zero = [r for r in records if r.policy == "zero"]
+    assert all(r.outcome == "stuck" and r.effort == 0.0 and r.steps == 1000 for r in zero)
+    assert all(r.time_to_goal is None for r in zero)
+    summary = summarize(records)
+    assert summary["zero"]["success_rate"] == 0.0 and summary["zero"]["outcomes"]["stuck"] == 2
+    assert summary["random"]["mean_effort"] == pytest.approx(1.5 / np.sqrt(3), rel=0.05)  # uniform a: RMS 1/√3
+    table = format_table(summary)
+    assert table.splitlines()[2].startswith("zero") and "lyapunov" in table
+    env.close()
+
+
+def test_cli_eval_table_and_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "eval" / "result.json"
+    rc = main(
+        ["eval", "--policy", "lyapunov", "--policy", "zero", "--episodes", "3", "--seed", "5", "--json", str(out)]
+    )
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "lyapunov" in text and "zero" in text and "success" in text
+    doc = json.loads(out.read_text())
+    assert doc["seeds"] == [5, 6, 7]
+    assert doc["env"]["penalty_c"] == 679.0 and doc["env"]["control_rate"] == 50.0
+    assert set(doc["summary"]) == {"lyapunov", "zero"}
+    for s in doc["summary"].values():
+        assert sum(s["outcomes"].values()) == s["episodes"] == 3
+        for key in (
+            "success_rate",
+            "collision_rate",
+            "mean_time_to_goal",
+            "mean_cost",
+            "mean_min_clearance",
+            "mean_effort",
+            "mean_return",
+        ):
+            assert key in s
+    assert len(doc["episodes"]) == 6 and {e["seed"] for e in doc["episodes"]} == {5, 6, 7}
+    lyap = [e for e in doc["episodes"] if e["policy"] == "lyapunov"]
+    assert all(e["outcome"] != "collided" for e in lyap)
+
+
+def test_cli_eval_on_a_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["eval", "--scenario", str(PAPER / "5-one-obstacle.yaml"), "--episodes", "1"]) == 0
+    row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("lyapunov"))
+    assert "100.0%" in row.split()[2]
+
+
+def test_cli_eval_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["eval", "--policy", "dqn", "--episodes", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown policy 'dqn'" in err and "lyapunov, random, zero, sb3:PATH.zip" in err
+    assert main(["eval", "--episodes", "0"]) == 2
+    assert main(["eval", "--scenario", "/nonexistent.yaml"]) == 2
+    assert "no such scenario file" in capsys.readouterr().err
