@@ -646,7 +646,7 @@ def blueprint(data: RecordingData) -> Any:
     eye, target = scene_camera(data)
     scene_eye = rrb.EyeControls3D(position=eye, look_target=target, eye_up=(0.0, 0.0, 1.0))
     top_eye = rrb.EyeControls3D(
-        position=center + np.array([0.0, -0.001 * span, 0.95 * span]), look_target=center, eye_up=(0.0, 1.0, 0.0)
+        position=center + np.array([0.0, -0.001 * span, 1.2 * span]), look_target=center, eye_up=(0.0, 1.0, 0.0)
     )
     grid = rrb.LineGrid3D(visible=True, spacing=1.0, color=[255, 255, 255, 40])
     modes = [m for m in MODES if data.trace(m) is not None]
