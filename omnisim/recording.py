@@ -92,15 +92,14 @@ MODES = ("physics", "twin")
 OBSTACLE_COLOR = (150, 95, 65)
 ZONE_COLOR = (255, 70, 55, 55)
 FLOOR_COLOR = (42, 46, 54)
+MODE_COLOR = {"physics": (255, 145, 40), "twin": (90, 200, 255)}  # paths, outlines, curves
 GOAL_COLOR = (90, 225, 110)
-PATH_COLOR = {"physics": (255, 145, 40), "twin": (90, 200, 255)}
 CONSTRAINT_COLOR = {"physics": (255, 235, 70), "twin": (235, 100, 255)}
 E_COLORS = {
     "physics": ((240, 80, 80), (90, 210, 90), (90, 150, 255)),
     "twin": ((255, 170, 170), (170, 240, 170), (170, 200, 255)),
 }
 U_COLORS = ((255, 160, 60), (190, 110, 255), (60, 210, 200), (240, 220, 80), (255, 110, 170), (150, 200, 90))
-MODE_COLOR = {"physics": (255, 145, 40), "twin": (90, 200, 255)}
 LIMIT_COLOR = (150, 150, 150)
 
 
@@ -319,6 +318,8 @@ def log_recording(data: RecordingData, path: Path) -> None:
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=data.recording_id, make_default=False)
     if not rec.is_enabled():
         raise RuntimeError("recording: Rerun logging is disabled (is the environment variable RERUN=off?)")
+    strict = rr.strict_mode()
+    rr.set_strict_mode(True)  # a value Rerun cannot take is an error, not a warning and a silently missing entity
     rec.save(str(path), default_blueprint=blueprint(data))
     try:
         _log_scene(rec, data)
@@ -330,6 +331,7 @@ def log_recording(data: RecordingData, path: Path) -> None:
         rec.flush()
     finally:
         rec.disconnect()  # drops the file sink: the footer is written and the file closed
+        rr.set_strict_mode(strict)
     with open(path, "rb") as fh:
         os.fsync(fh.fileno())
 
@@ -417,7 +419,7 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     rec.log(
         f"{base}/platform/outline",
         rr.LineStrips3D(
-            [outline_loop(data.outline)], colors=[PATH_COLOR[mode]], radii=0.02 if mode == "twin" else 0.01
+            [outline_loop(data.outline)], colors=[MODE_COLOR[mode]], radii=0.02 if mode == "twin" else 0.01
         ),
         static=True,
     )
@@ -426,9 +428,9 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
 
     path = np.column_stack([q[:, :2], np.full(tr.n_samples, PATH_Z)])
     path = path[np.isfinite(path).all(axis=1)]
-    rec.log(f"{base}/path", rr.LineStrips3D([path], colors=[PATH_COLOR[mode]], radii=0.015), static=True)
+    rec.log(f"{base}/path", rr.LineStrips3D([path], colors=[MODE_COLOR[mode]], radii=0.015), static=True)
     idx, strips = trail_rows(q)
-    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(colors=[PATH_COLOR[mode]], radii=0.04), static=True)
+    rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(colors=[MODE_COLOR[mode]], radii=0.04), static=True)
     rec.send_columns(f"{base}/trail", indexes=_time(tr.t[idx]), columns=rr.LineStrips3D.columns(strips=strips))
 
     segments, counts = active_segments(tr, tr.info.get("epsilon", data.epsilon), z_sides)  # type: ignore[arg-type]
@@ -444,7 +446,7 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     if mode == data.body_mode:
         every = max(1, round(SNAPSHOT_PERIOD / float(np.median(np.diff(tr.t))))) if tr.n_samples > 1 else 1
         snaps = outlines_at(data.outline, q[::every][np.isfinite(q[::every]).all(axis=1)], PATH_Z + 0.005)
-        rec.log(f"{base}/snapshots", rr.LineStrips3D(snaps, colors=[PATH_COLOR[mode]], radii=0.012), static=True)
+        rec.log(f"{base}/snapshots", rr.LineStrips3D(snaps, colors=[MODE_COLOR[mode]], radii=0.012), static=True)
 
 
 def _log_platform(rec: Any, data: RecordingData, base: str, tr: Trace) -> None:

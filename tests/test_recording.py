@@ -211,3 +211,18 @@ def test_trail_rows_end_on_the_last_sample():
     idx, strips = trail_rows(q, rows=100)
     assert idx[-1] == 1000 and len(strips) == len(idx) and strips[-1][-1][0] == 1000.0
     assert all(len(s) >= 2 for s in strips) and len(idx) <= 102
+
+
+def test_an_interrupt_while_the_writer_writes_stops_it_and_leaves_nothing(both, tmp_path, monkeypatch):
+    recording.prepare_recording()
+    child = recording_writer._writer
+    assert child is not None
+
+    def interrupted(_stream):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(recording_writer.pickle, "load", interrupted)  # Ctrl-C while waiting for the reply
+    with pytest.raises(KeyboardInterrupt):
+        atomic_write(tmp_path / "run" / RECORDING_FILE, lambda tmp: write_recording(both, tmp))
+    assert child.poll() is not None and not recording_writer.running()  # killed before the file was removed
+    assert list((tmp_path / "run").iterdir()) == []
