@@ -5,6 +5,11 @@ cannot hide it (the import and the simulation loop both need the GIL), a second 
 ``python -m omnisim.recording_writer``, which imports Rerun at once and then waits; :func:`write` hands it a
 :class:`~omnisim.recording.RecordingData` and a path, and returns when the recording is complete on disk.
 
+The writer runs in a session of its own. Besides keeping the terminal's Ctrl-C away from it (the parent handles that,
+see below), this puts it in a scheduling group of its own where the kernel groups processes by session (Linux's
+autogroup, on by default on desktops): on a busy machine its import then takes nothing from the share of CPU that the
+simulation's session gets.
+
 Protocol: pickles over the child's stdin and a private copy of its stdout (its fd 1 then points at stderr, so that
 nothing printed can corrupt the replies). A request is ``(data, path)``, a reply ``("ok", None)`` or
 ``("error", message)``. End of input ends the child, at once (it has nothing left to finish). It ignores SIGINT,
@@ -41,6 +46,7 @@ def start() -> None:
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             close_fds=True,
+            start_new_session=True,  # see the module docstring
         )
     except OSError:  # no process could be started: the recording is written in this process instead
         _writer = None
