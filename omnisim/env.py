@@ -371,20 +371,27 @@ class OmniNavEnv(gym.Env):
     goal heading θ_f       uniform in [-π, π) rad
     start-goal distance D  uniform in [6, 10] m, direction uniform in [-π, π)
     start heading θ0       θ_f + uniform [-π, π] rad (a real number: the heading error is at most π)
-    obstacles              N = 3 vertical cylinders, radii uniform in [0.5, 1.5] m
-    blocking obstacle      the first one: centre at lateral offset uniform in ±(r + r_in) from the start-goal line
-                           (r_in = 0.5 m, the platform's inradius: a straight run at any heading hits it), at a
-                           uniform position along the segment between the two points keep(r) from start and goal;
-                           (D, r) is redrawn while D < 2·keep(r)
+    obstacles              N = 3 vertical cylinders (``n_obstacles``), radii uniform in [0.5, 1.5] m
+    blocking obstacle      the first one (rule ``block="path"``): radius r uniform in [0.5, 1.5] m, centre at a
+                           uniform position along the segment between the points keep(r) from the start and from
+                           the goal, at a lateral offset uniform in ±(r + r_in) from the start-goal line (r_in =
+                           0.5 m, the platform's inradius: a straight run at any heading hits it); accepted only
+                           if the constraint-free law (7) (same u_max and λ, ideal kinematics, Euler at 20 Hz)
+                           would collide with it, else redrawn (50 tries, then a new start and goal). So the
+                           task needs avoidance both for a straight run and for the controller's own free path
+                           (which curves: by 0.6 m from the straight line on median). ``block="corridor"`` drops
+                           the law-(7) condition, ``block="none"`` places the first obstacle like the others.
     other obstacles        centres uniform in the start-goal bounding box grown by 3 m, redrawn while within
                            keep(r) of the start or goal centre or closer than 0.3 m to another obstacle's surface
     keep(r)                r + R + ε + 0.25 m (R = 1 m, the circumradius): every safety zone clears the platform at the
                            start and at the goal by at least 0.25 m, whatever the headings
     ====================  =============================================================================================
 
-    So every default task needs avoidance, and Theorem 2's premise (a start outside every safety zone) holds. Law
-    (11) is a local method: on a blocked corridor it can stop at an equilibrium short of the goal (the local minimum
-    the paper warns of); the task is not made easier to avoid that.
+    The draws are rejection sampling: the distribution is the uniform one above conditioned on these rules. So
+    every default task needs avoidance, and Theorem 2's premise (a start outside every safety zone) holds. Law (11)
+    is a local method: on a blocked way it can stop at an equilibrium short of the goal (the local minimum the paper
+    warns of; the physical platform, with inertia, circles about it instead of settling); the task is not made
+    easier to avoid that.
 
     **Action space**: ``Box(-1, 1, (n_wheels,), float32)``.
 
@@ -436,7 +443,8 @@ class OmniNavEnv(gym.Env):
     **Info** (at reset and every step): ``is_success``, ``collided``, ``cost`` (safe-RL style: 1 on a step with a
     collision, else the zone penetration fraction above, in [0, 1]), ``min_clearance`` (smallest c^j this step [m],
     clipped at ``sensor_range``), ``distance_to_goal`` [m], ``heading_error`` [rad], ``speed`` [m/s], ``yaw_rate``
-    [rad/s], ``time`` [s], ``n_active`` (constraints with c^j ≤ ε), ``error`` (why the physics diverged, or "");
+    [rad/s], ``time`` [s], ``n_active`` (constraints with c^j ≤ ε), ``zone`` (the penetration fraction), ``error``
+    (why the physics diverged, or "");
     at reset also ``task`` (:meth:`Task.to_dict`); at every step the reward terms.
 
     **Termination**: success (‖p - p_f‖ ≤ 0.1 m, |e_θ| ≤ 0.1 rad, speed ≤ 0.1 m/s, |θ̇| ≤ 0.1 rad/s:
@@ -857,7 +865,7 @@ class OmniNavEnv(gym.Env):
         pts = [task.start[:2], task.goal[:2]] + [c.center for c in task.obstacles if abs(c.center[0]) < _FAR / 2]
         pts = np.asarray(pts, dtype=float)
         centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-        extent = float(np.max(pts.max(axis=0) - pts.min(axis=0))) + 4.0
+        extent = float(np.max(pts.max(axis=0) - pts.min(axis=0))) + 6.0
         cam.lookat[:] = (centre[0], centre[1], 0.0)
         cam.distance = 1.1 * extent
         cam.azimuth = 90.0
@@ -866,6 +874,7 @@ class OmniNavEnv(gym.Env):
         return renderer
 
     def _add_goal_marker(self, scene: Any) -> None:
+        """A green arrow at the goal position, 1 m long, along the goal heading."""
         if scene.ngeom >= scene.maxgeom:
             return
         x, y, th = self._goal
@@ -881,9 +890,9 @@ class OmniNavEnv(gym.Env):
         mujoco.mjv_connector(
             g,
             mujoco.mjtGeom.mjGEOM_ARROW,
-            0.06,
+            0.15,
             np.array([x, y, 0.05]),
-            np.array([x + 0.8 * math.cos(th), y + 0.8 * math.sin(th), 0.05]),
+            np.array([x + math.cos(th), y + math.sin(th), 0.05]),
         )
         scene.ngeom += 1
 

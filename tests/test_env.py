@@ -284,9 +284,12 @@ def test_render_without_gl_context_is_a_render_error() -> None:
 
 
 def test_render_rgb_array_where_egl_works() -> None:
+    """With an EGL context: an RGB image, and gymnasium's check_env with its render checks, without warnings."""
     out = _python(
         """
-        import numpy as np, omnisim
+        import warnings
+        import numpy as np, omnisim, gymnasium
+        from gymnasium.utils.env_checker import check_env
         from omnisim.env import make_env
         from omnisim.errors import RenderError
         env = make_env(render_mode="rgb_array", width=160, height=120)
@@ -297,6 +300,10 @@ def test_render_rgb_array_where_egl_works() -> None:
             print("skip", exc)
         else:
             print(img.shape, img.dtype, int(img.std() > 5))
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                check_env(gymnasium.make("omnisim/OmniNav-v0", render_mode="rgb_array").unwrapped)
+            print("check_env ok")
         env.close()
         """,
         MUJOCO_GL="egl",
@@ -304,4 +311,4 @@ def test_render_rgb_array_where_egl_works() -> None:
     assert out.returncode == 0, out.stderr
     if out.stdout.startswith("skip"):
         pytest.skip(f"no EGL here: {out.stdout.strip()}")
-    assert out.stdout.split() == ["(120,", "160,", "3)", "uint8", "1"]
+    assert out.stdout.split() == ["(120,", "160,", "3)", "uint8", "1", "check_env", "ok"]
