@@ -273,16 +273,25 @@ def active_segments(trace: Trace, epsilon: float | None, z: float) -> tuple[np.n
     return seg, active.sum(axis=1)
 
 
-def trail_rows(q: np.ndarray, rows: int = TRAIL_ROWS) -> tuple[np.ndarray, list[np.ndarray]]:
-    """The sample indices of a trail (about ``rows``, the last included) and its strip at each: the path so far."""
+def trail_rows(q: np.ndarray, rows: int = TRAIL_ROWS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A trail of about ``rows`` rows, the last sample included: at each, the path so far.
+
+    Returns the sample indices of the rows (R,), the points of the rows' strips one after the other (P, 3) [m], and
+    each strip's number of points (R,): strip j runs through the samples idx[0] .. idx[j] (the first one, a single
+    point, is that point twice).
+    """
     n = q.shape[0]
     stride = max(1, round(n / rows))
     idx = np.arange(0, n, stride)
     if idx[-1] != n - 1:
         idx = np.append(idx, n - 1)
     pts = np.column_stack([q[idx, :2], np.full(idx.shape[0], PATH_Z)])
-    strips = [pts[: max(j + 1, 2)] if idx.shape[0] > 1 else np.repeat(pts[:1], 2, axis=0) for j in range(len(idx))]
-    return idx, strips
+    lengths = np.arange(1, idx.shape[0] + 1)
+    lengths[0] = 2
+    starts = np.cumsum(lengths) - lengths
+    within = np.arange(int(lengths.sum())) - np.repeat(starts, lengths)
+    within[1] = 0
+    return idx, pts[within], lengths
 
 
 def tracking_errors(physics: Trace, twin: Trace) -> np.ndarray:
@@ -429,7 +438,8 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     path = np.column_stack([q[:, :2], np.full(tr.n_samples, PATH_Z)])
     path = path[np.isfinite(path).all(axis=1)]
     rec.log(f"{base}/path", rr.LineStrips3D([path], colors=[MODE_COLOR[mode]], radii=0.015), static=True)
-    idx, strips = trail_rows(q)
+    idx, points, lengths = trail_rows(q)
+    strips = _strip_array(points, lengths)
     rec.log(f"{base}/trail", rr.LineStrips3D.from_fields(colors=[MODE_COLOR[mode]], radii=0.04), static=True)
     rec.send_columns(f"{base}/trail", indexes=_time(tr.t[idx]), columns=rr.LineStrips3D.columns(strips=strips))
 
@@ -447,6 +457,18 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
         every = max(1, round(SNAPSHOT_PERIOD / float(np.median(np.diff(tr.t))))) if tr.n_samples > 1 else 1
         snaps = outlines_at(data.outline, q[::every][np.isfinite(q[::every]).all(axis=1)], PATH_Z + 0.005)
         rec.log(f"{base}/snapshots", rr.LineStrips3D(snaps, colors=[MODE_COLOR[mode]], radii=0.012), static=True)
+
+
+def _strip_array(points: np.ndarray, lengths: np.ndarray) -> Any:
+    """Line strips as one Arrow array, built from flat arrays (no per-strip Python conversion)."""
+    import pyarrow as pa
+    import rerun as rr
+
+    kind = rr.components.LineStrip3DBatch([]).as_arrow_array().type
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+    flat = pa.array(np.asarray(points, dtype=np.float32).ravel())
+    values = pa.FixedSizeListArray.from_arrays(flat, type=kind.value_type)
+    return pa.ListArray.from_arrays(pa.array(offsets), values, type=kind)
 
 
 def _log_platform(rec: Any, data: RecordingData, base: str, tr: Trace) -> None:

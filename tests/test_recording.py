@@ -208,9 +208,12 @@ def test_active_segments_only_within_epsilon_and_with_points(both):
 
 def test_trail_rows_end_on_the_last_sample():
     q = np.column_stack([np.arange(1001.0), np.zeros(1001), np.zeros(1001)])
-    idx, strips = trail_rows(q, rows=100)
-    assert idx[-1] == 1000 and len(strips) == len(idx) and strips[-1][-1][0] == 1000.0
-    assert all(len(s) >= 2 for s in strips) and len(idx) <= 102
+    idx, points, lengths = trail_rows(q, rows=100)
+    assert idx[-1] == 1000 and len(lengths) == len(idx) <= 102 and points.shape == (lengths.sum(), 3)
+    strips = np.split(points, np.cumsum(lengths)[:-1])
+    assert strips[0][:, 0].tolist() == [0.0, 0.0] and strips[-1][-1][0] == 1000.0
+    for j in range(1, len(idx)):
+        assert strips[j][:, 0].tolist() == q[idx[: j + 1], 0].tolist()
 
 
 def test_an_interrupt_while_the_writer_writes_stops_it_and_leaves_nothing(both, tmp_path, monkeypatch):
