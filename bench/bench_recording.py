@@ -3,7 +3,7 @@
 Whole processes, as a user runs them (interpreter start, imports, both simulations, the files, the exit), timed
 from the outside. The two commands alternate, A B A B ..., after one untimed warm-up of each, so that a shared
 machine's drift moves both alike; the figure is the median of the pairwise ratios A/B (the ratio of the medians is
-printed too). The target is at most 1.10.
+printed too), with the CPU time of each process tree beside it. The target is at most 1.10.
 
     python bench/bench_recording.py [--runs 5] [--scenario PATH] [--json]
 """
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -33,15 +34,21 @@ def omnisim_command() -> list[str]:
     return [str(script)] if script.is_file() else [sys.executable, "-m", "omnisim.cli"]
 
 
-def time_command(cmd: list[str]) -> float:
-    """Wall time [s] of one whole process, output discarded; a failure to run is an error."""
+def time_command(cmd: list[str]) -> tuple[float, float]:
+    """Wall time and CPU time (user + system, its children included) [s] of one whole process, output discarded.
+
+    A failure to run is an error.
+    """
     env = {**os.environ, "OMNISIM_NO_PROGRESS": "1"}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, check=False)
     elapsed = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode not in (0, 1):  # 1: a run missed its expectations, still a complete run
         raise RuntimeError(f"{' '.join(cmd)} exited {proc.returncode}: {proc.stderr.decode(errors='replace')[-500:]}")
-    return elapsed
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return elapsed, cpu
 
 
 def measure(runs: int = 5, scenario: Path = SCENARIO) -> dict[str, Any]:
@@ -54,10 +61,16 @@ def measure(runs: int = 5, scenario: Path = SCENARIO) -> dict[str, Any]:
         time_command(no_record)
         recorded: list[float] = []
         plain: list[float] = []
+        cpu_rec: list[float] = []
+        cpu_plain: list[float] = []
         load_before = os.getloadavg()[0]
         for _ in range(runs):
-            recorded.append(time_command(record))
-            plain.append(time_command(no_record))
+            wall, cpu = time_command(record)
+            recorded.append(wall)
+            cpu_rec.append(cpu)
+            wall, cpu = time_command(no_record)
+            plain.append(wall)
+            cpu_plain.append(cpu)
         load_after = os.getloadavg()[0]
         size = (out / "paper-4-cluttered" / "recording.rrd").stat().st_size if scenario == SCENARIO else None
     finally:
@@ -72,6 +85,8 @@ def measure(runs: int = 5, scenario: Path = SCENARIO) -> dict[str, Any]:
         "median_no_record_s": statistics.median(plain),
         "ratio_of_medians": statistics.median(recorded) / statistics.median(plain),
         "median_pairwise_ratio": statistics.median(ratios),
+        "median_record_cpu_s": statistics.median(cpu_rec),
+        "median_no_record_cpu_s": statistics.median(cpu_plain),
         "target": TARGET,
         "recording_bytes": size,
         "cpus": os.cpu_count(),
@@ -94,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  with recording   median {res['median_record_s']:.3f} s   {[round(x, 3) for x in res['record_s']]}")
     print(f"  --no-record      median {res['median_no_record_s']:.3f} s   {[round(x, 3) for x in res['no_record_s']]}")
     print(f"  ratio of medians {res['ratio_of_medians']:.3f}")
+    cpu_a, cpu_b = res["median_record_cpu_s"], res["median_no_record_cpu_s"]
+    print(f"  CPU time (user + sys, writer included): median {cpu_a:.3f} s against {cpu_b:.3f} s")
     verdict = "within" if res["median_pairwise_ratio"] <= TARGET else "ABOVE"
     print(f"  median of pairwise ratios {res['median_pairwise_ratio']:.3f}  ({verdict} the {TARGET:.2f} target)")
     return 0
