@@ -118,8 +118,8 @@ def render_screenshot(
         recording: an ``.rrd`` file.
         png: where the picture goes (its folder is created).
         size: the window size, in points; the PNG has this many pixels.
-        at_time: where to put the time cursor [s] on the recording's first timeline; None leaves it where the
-            recording's blueprint puts it.
+        at_time: where to put the time cursor [s] on ``sim_time`` (else the recording's first timeline); None leaves
+            it where the recording's blueprint puts it.
         timeout: the most the whole render may take [s].
         max_frames: the most pictures taken while waiting for two identical ones in a row.
 
@@ -127,8 +127,7 @@ def render_screenshot(
         RenderError: no viewer, no Vulkan driver, or the viewer failed or timed out (with its last messages).
     """
     exe = viewer_executable()
-    drivers = vulkan_drivers()
-    if not drivers:
+    if not vulkan_drivers():
         raise RenderError(f"no Vulkan driver found (looked in {', '.join(VULKAN_ICD_DIRS)}): {INSTALL_HINT}")
     try:
         from rerun.experimental import ViewerClient
@@ -170,8 +169,11 @@ def render_screenshot(
                 client.set_time(timeline, duration=float(at_time), play_state="paused")
             frames = _settle(client, Path(tmp), proc, log, deadline, max_frames)
             tmp_png = png.with_name(f".{png.name}.tmp")
-            shutil.copyfile(frames, tmp_png)
-            os.replace(tmp_png, png)
+            try:
+                shutil.copyfile(frames, tmp_png)
+                os.replace(tmp_png, png)
+            finally:
+                tmp_png.unlink(missing_ok=True)
         finally:
             _stop(proc)
     return png
@@ -202,7 +204,7 @@ def _connect(client_cls, port: int, proc: subprocess.Popen[bytes], log: Path, de
 
 
 def _wait_loaded(client, proc: subprocess.Popen[bytes], log: Path, deadline: float, grace: float = 3.0) -> str | None:
-    """Wait until the viewer has loaded its recording; the name of the recording's first timeline (or None).
+    """Wait until the viewer has loaded its recording; its timeline: ``sim_time``, else its first (None if none).
 
     A viewer that has nothing left to load and still no recording after ``grace`` seconds could not read the file.
     """
@@ -211,8 +213,8 @@ def _wait_loaded(client, proc: subprocess.Popen[bytes], log: Path, deadline: flo
         _check_alive(proc, log)
         state = client.get_state()
         if state.recordings and not state.loading:
-            timelines = state.recordings[0].timelines
-            return timelines[0].name if timelines else None
+            names = [t.name for t in state.recordings[0].timelines]
+            return "sim_time" if "sim_time" in names else (names[0] if names else None)
         if state.loading:
             idle_since = None
         elif idle_since is None:
