@@ -206,7 +206,8 @@ def _connect(client_cls, port: int, proc: subprocess.Popen[bytes], log: Path, de
 def _wait_loaded(client, proc: subprocess.Popen[bytes], log: Path, deadline: float, grace: float = 3.0) -> str | None:
     """Wait until the viewer has loaded its recording; its timeline: ``sim_time``, else its first (None if none).
 
-    A viewer that has nothing left to load and still no recording after ``grace`` seconds could not read the file.
+    A viewer that has nothing left to load and still no recording, and has logged an error or waited ``grace``
+    seconds, could not read the file.
     """
     idle_since: float | None = None
     while time.monotonic() < deadline:
@@ -219,9 +220,12 @@ def _wait_loaded(client, proc: subprocess.Popen[bytes], log: Path, deadline: flo
             idle_since = None
         elif idle_since is None:
             idle_since = time.monotonic()
-        elif time.monotonic() - idle_since > grace:
-            errors = [e.message for e in client.get_logs() if e.level in ("ERROR", "WARN")]
-            raise RenderError(f"the Rerun viewer loaded no recording ({'; '.join(errors[-3:]) or _tail(log)})")
+        else:
+            idle = time.monotonic() - idle_since
+            logs = client.get_logs() if idle > 0.5 else []
+            errors = [" ".join(e.message.split()) for e in logs if e.level == "ERROR"]
+            if errors or idle > grace:
+                raise RenderError(f"the Rerun viewer loaded no recording ({'; '.join(errors[-3:]) or _tail(log)})")
         time.sleep(0.05)
     raise RenderError(f"the Rerun viewer did not load the recording in time ({_tail(log)})")
 
