@@ -112,9 +112,11 @@ def paired(a: list[str], b: list[str], runs: int) -> dict[str, float]:
     return {"a_s": median(ta), "b_s": median(tb), "ratio": median([x / y for x, y in zip(ta, tb, strict=True)])}
 
 
-def recording_overhead(runs: int, out: Path) -> dict[str, float]:
-    cmd = [sys.executable, "-m", "omnisim", "run", str(PAPER / "4-cluttered.yaml"), "--out", str(out)]
-    return paired(cmd, [*cmd, "--no-record"], runs)
+def recording_overhead(runs: int) -> dict[str, float]:
+    from bench_recording import measure
+
+    res = measure(runs=runs)
+    return {"a_s": res["median_record_s"], "b_s": res["median_no_record_s"], "ratio": res["median_pairwise_ratio"]}
 
 
 def batch_scaling(runs: int, out: Path) -> dict[str, float]:
@@ -206,7 +208,7 @@ def main(argv: list[str] | None = None) -> int:
         ("physics", lambda: physics_rates(runs, 5000 if args.quick else 20000)),
         ("loop", lambda: loop_ratio(runs)),
         ("twin", lambda: twin_costs(runs)),
-        ("recording", lambda: recording_overhead(runs, out)),
+        ("recording", lambda: recording_overhead(runs)),
         ("env", lambda: env_ratio(runs)),
         ("batch", lambda: batch_scaling(max(1, runs // 2) if not args.quick else 1, out)),
     ]
