@@ -14,6 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
