@@ -12,6 +12,7 @@ a machine whose speed drifts (this one is shared) moves both sides of a ratio al
 | loop | paper simulation 4's physics loop (100 Hz, no recording) | its controls replayed, bare | A / B |
 | twin | the kinematic twin of each paper simulation | — | wall time per simulated second [ms/s] |
 | recording | ``omnisim run`` of paper simulation 4, whole process | the same with ``--no-record`` | A / B |
+| suite | ``omnisim run scenarios/paper/*.yaml``, both modes, recordings on | — | wall time [s] |
 | env | ``OmniNav-v0`` steps/s × frame_skip | bare ``mj_step`` of the env's model | A / B |
 | batch | every shipped scenario with ``omnisim run -j 2`` | the same with ``-j 1`` | throughput B / A |
 | soak (``--soak``) | one hour of simulated time in one physics run | — | RSS at 1 and 60 simulated minutes [MB] |
@@ -119,6 +120,13 @@ def recording_overhead(runs: int) -> dict[str, float]:
     return {"a_s": res["median_record_s"], "b_s": res["median_no_record_s"], "ratio": res["median_pairwise_ratio"]}
 
 
+def paper_suite(runs: int, out: Path) -> dict[str, float]:
+    """Wall time of the whole paper suite, both modes, recordings on, as a user runs it (whole process)."""
+    cmd = [sys.executable, "-m", "omnisim", "run", *map(str, sorted(PAPER.glob("*.yaml"))), "--out", str(out)]
+    _time_command(cmd)
+    return {"wall_s": median([_time_command(cmd) for _ in range(runs)])}
+
+
 def batch_scaling(runs: int, out: Path) -> dict[str, float]:
     cmd = [sys.executable, "-m", "omnisim", "run", *map(str, ALL_SCENARIOS), "--no-record", "--out", str(out)]
     res = paired([*cmd, "-j", "2"], [*cmd, "-j", "1"], runs)
@@ -174,6 +182,11 @@ def table(results: dict[str, Any]) -> str:
             f"| recording / `--no-record`, paper 4, whole process | {rec['ratio']:.3f}× "
             f"({rec['a_s']:.2f} s / {rec['b_s']:.2f} s) |"
         )
+    suite = results.get("suite")
+    if suite:
+        rows.append(
+            f"| `omnisim run scenarios/paper/*.yaml` (both modes, recordings) | {suite['wall_s']:.2f} s |"
+        )
     env = results.get("env")
     if env:
         rows.append(f"| env steps/s × frame_skip / bare `mj_step` | {env['ratio']:.3f}× |")
@@ -209,6 +222,7 @@ def main(argv: list[str] | None = None) -> int:
         ("loop", lambda: loop_ratio(runs)),
         ("twin", lambda: twin_costs(runs)),
         ("recording", lambda: recording_overhead(runs)),
+        ("suite", lambda: paper_suite(runs, out)),
         ("env", lambda: env_ratio(runs)),
         ("batch", lambda: batch_scaling(max(1, runs // 2) if not args.quick else 1, out)),
     ]
