@@ -77,6 +77,33 @@ def bare_rate(model: mujoco.MjModel, ctrl: np.ndarray, steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
+def replay_rate(env, episodes: list[tuple[int, np.ndarray]], steps: int) -> float:
+    """mj_step calls per second replaying the env's own controls on its own model and data, without the env.
+
+    Each episode's task is set by ``env.reset`` (not timed); then only ``data.ctrl = u / r`` every ``frame_skip``
+    steps and ``mj_step``: the same physical states as the env's run, so the env's ratio to this is its overhead.
+    """
+    base = env.unwrapped
+    world, k = base.world, base.frame_skip
+    m, d = world.model, world.data
+    scale = base.u_max / base.geometry.wheel_radius
+    act = world.wheel_actuators
+    done, elapsed = 0, 0.0
+    while done < steps:
+        for seed, actions in episodes:
+            env.reset(seed=seed)
+            ctrl = np.clip(actions[: steps - done].astype(np.float64), -1.0, 1.0) * scale
+            t0 = time.perf_counter()
+            for c in ctrl:
+                d.ctrl[act] = c
+                mujoco.mj_step(m, d, k)
+            elapsed += time.perf_counter() - t0
+            done += ctrl.shape[0]
+            if done >= steps:
+                break
+    return steps * k / elapsed
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=3000, help="env steps per run")
@@ -84,19 +111,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=4, help="recorded episodes replayed (seeds 0..)")
     parser.add_argument("--resets", action="store_true", help="include the resets in the env's time")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+    parser.add_argument(
+        "--env", default="{}", metavar="JSON", help="environment arguments, e.g. '{\"sensor_range\": 1.0}'"
+    )
     args = parser.parse_args(argv)
 
-    env = make_env()
+    env = make_env(**json.loads(args.env))
     base = env.unwrapped
     k = base.frame_skip
     episodes = record_actions(env, list(range(args.episodes)))
     ctrl = base.geometry.wheel_matrix_body() @ np.asarray(TWIST) / base.geometry.wheel_radius  # [rad/s]
-    env_rates, bare_rates = [], []
-    for _ in range(args.runs):  # interleaved: the same machine state for both
+    env_rates, bare_rates, replay_rates = [], [], []
+    for _ in range(args.runs):  # interleaved: the same machine state for all three
         env_rates.append(env_rate(env, episodes, args.steps, args.resets))
         bare_rates.append(bare_rate(base.world.model, ctrl, args.steps * k))
+        replay_rates.append(replay_rate(env, episodes, args.steps))
     env_steps = statistics.median(env_rates)
     bare = statistics.median(bare_rates)
+    replay = statistics.median(replay_rates)
     ratio = env_steps * k / bare
     doc = {
         "env_steps_per_s": env_steps,
@@ -104,6 +136,8 @@ def main(argv: list[str] | None = None) -> int:
         "env_physics_steps_per_s": env_steps * k,
         "bare_mj_step_per_s": bare,
         "ratio": ratio,
+        "replay_mj_step_per_s": replay,
+        "ratio_to_replay": env_steps * k / replay,
         "resets_included": args.resets,
         "runs": args.runs,
         "steps": args.steps,
@@ -120,6 +154,10 @@ def main(argv: list[str] | None = None) -> int:
             f"{', resets included' if args.resets else ''})"
         )
         print(f"per control period: env {1e6 / env_steps:.1f} µs, bare {1e6 * k / bare:.1f} µs")
+        print(
+            f"bare replay of the env's own controls (the same physical states): {replay:.0f} mj_step/s, "
+            f"{1e6 * k / replay:.1f} µs per control period; env / replay = {env_steps * k / replay:.3f}"
+        )
     env.close()
     return 0
 

@@ -24,7 +24,7 @@ def _register_envs() -> None:
     from gymnasium.envs.registration import register, registry
 
     if "omnisim/OmniNav-v0" not in registry:
-        register(id="omnisim/OmniNav-v0", entry_point="omnisim.env:OmniNavEnv", max_episode_steps=1000)
+        register(id="omnisim/OmniNav-v0", entry_point="omnisim.env:OmniNavEnv", max_episode_steps=500)
 
 
 _register_envs()

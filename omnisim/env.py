@@ -29,8 +29,8 @@ from omnisim.vehicle import VehicleGeometry
 from omnisim.world import OBSTACLE_EXTRA_HALF_HEIGHT, ZONE_GROUP, World
 
 ENV_ID = "omnisim/OmniNav-v0"
-#: The registered step limit: the default episode of 20 s at the default control rate of 50 Hz.
-DEFAULT_MAX_EPISODE_STEPS = 1000
+#: The registered step limit: the default episode of 20 s at the default control rate of 25 Hz.
+DEFAULT_MAX_EPISODE_STEPS = 500
 
 #: The rules for the blocking obstacle (see :class:`TaskDistribution`).
 BLOCK_RULES = ("path", "corridor", "none")
@@ -181,8 +181,9 @@ class Task:
 class ObservationLayout:
     """Where things are in the observation vector (float64), for K observed constraints.
 
-    ``[0:3]`` e = q - q_f (heading unwrapped), ``[3]`` sin θ, ``[4]`` cos θ, ``[5:8]`` q̇ (world frame), then K rows
-    of (c^j, ∂c^j/∂x, ∂c^j/∂y, ∂c^j/∂θ), nearest first.
+    ``[0:3]`` e = q - q_f (heading unwrapped), ``[3]`` sin θ, ``[4]`` cos θ, ``[5:8]`` q̇ (world frame),
+    ``[8:10]`` the position error in the body frame, ``[10:13]`` the body twist (v_x, v_y, ω), then K rows of
+    (c^j, ∂c^j/∂x, ∂c^j/∂y, ∂c^j/∂θ, n_x, n_y in the body frame), nearest first.
     """
 
     n_constraints: int
@@ -191,8 +192,10 @@ class ObservationLayout:
     SIN = 3
     COS = 4
     RATE = slice(5, 8)
-    CONSTRAINTS = 8
-    ROW = 4
+    BODY_ERROR = slice(8, 10)
+    BODY_TWIST = slice(10, 13)
+    CONSTRAINTS = 13
+    ROW = 6
 
     @property
     def size(self) -> int:
@@ -202,7 +205,7 @@ class ObservationLayout:
     def constraints(self, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(distances (K,) [m], gradients (K, 3)) of an observation, as views."""
         rows = np.asarray(obs)[self.CONSTRAINTS :].reshape(self.n_constraints, self.ROW)
-        return rows[:, 0], rows[:, 1:]
+        return rows[:, 0], rows[:, 1:4]
 
 
 def _contact_reach(world: World) -> float:
@@ -405,9 +408,9 @@ class OmniNavEnv(gym.Env):
     :class:`~omnisim.policies.LyapunovPolicy` reproduce law (11) to rounding). A non-finite action is a
     :class:`~omnisim.errors.ControllerError`.
 
-    **Observation space**: ``Box(low, high, (8 + 4K,), float64)``, K = ``n_observed`` (default: every constraint,
-    sides × obstacles = 9). Bounds are finite and never reached in an episode (they follow from the duration and
-    the largest speed u_max allows); :attr:`layout` gives the slices.
+    **Observation space**: ``Box(low, high, (13 + 6K,), float64)``, K = ``n_observed`` (default: every constraint,
+    sides × obstacles = 9, so 67 entries). Bounds are finite and never reached in an episode (they follow from the
+    duration and the largest speed u_max allows); :attr:`layout` (:class:`ObservationLayout`) gives the slices.
 
     ==========  ===============================================  ==========================  =========
     index       observation                                      bounds                      unit
@@ -415,15 +418,22 @@ class OmniNavEnv(gym.Env):
     0, 1        e_x, e_y = position - goal position (world)      ±(task size + 2·v̄·T)        m
     2           e_θ = θ - θ_f, θ unwrapped (a real number)       ±(π + 2·ω̄·T)                rad
     3, 4        sin θ, cos θ (J(θ) needs them)                   [-1, 1]                     -
-    5, 6, 7     ẋ, ẏ, θ̇ (world frame)                            ±2v̄, ±2v̄, ±2ω̄               m/s, rad/s
-    8 + 4k      c^j of the k-th nearest constraint (side-        [-(r_max + 1), range]       m
+    5, 6, 7     ẋ, ẏ, θ̇ (world frame)                            ±(2v̄+1), ±(2v̄+1), ±(2ω̄+1)   m/s, rad/s
+    8, 9        R(θ)ᵀ(e_x, e_y): the position error, body frame  as 0, 1                     m
+    10, 11, 12  body twist v_x, v_y (body frame), ω              as 5, 6, 7                  m/s, rad/s
+    13 + 6k     c^j of the k-th nearest constraint (side-        [-(r_max + 1), range]       m
                 obstacle distance, MuJoCo's mj_geomDistance)
-    9 + 4k ..   ∂c^j/∂q = (n_x, n_y, r_x n_y - r_y n_x)          [-1, 1], [-1, 1], ±(R+0.1)  -, -, m
+    14 + 6k ..  ∂c^j/∂q = (n_x, n_y, r_x n_y - r_y n_x)          [-1, 1], [-1, 1], ±(R+0.1)  -, -, m
+    17 + 6k ..  R(θ)ᵀ(n_x, n_y): the normal in the body frame    [-1, 1]                     -
     ==========  ===============================================  ==========================  =========
 
-    Constraints are sorted by distance, nearest first; those beyond ``sensor_range`` (2 m) and the padding up to K
-    read (distance = sensor_range, gradient 0), which law (11) ignores (inactive: c^j > ε). The sensor range is
-    wider than ε = 1 m so that a learned policy sees obstacles before the penalty does. q̇ is included because the
+    v̄, ω̄: the largest speed and yaw rate |u_i| ≤ u_max allows; T: the duration. Constraints are sorted by
+    distance, nearest first; those beyond ``sensor_range`` (default ε = 1 m, the reach law (11) needs) and the
+    padding up to K read (distance = sensor_range, gradients 0): inactive, no contribution to law (11). Entries
+    0-7 and the first four of each row are what law (11) needs. The rest is for learned policies, whose actions are
+    wheel speeds fixed to the body: the goal, the motion and the obstacles in the body frame (the same information,
+    rotated). Both kinds of policy sense the same: obstacles within ε of a side. ``sensor_range`` widens it (each
+    pair within range is a MuJoCo distance query: 2 m costs about 10 % of the env's speed). q̇ is there because the
     physical platform has inertia and servo lag (the state is not the pose alone) and "nearly stopped" is part of
     success.
 
@@ -453,20 +463,23 @@ class OmniNavEnv(gym.Env):
     roll or pitch beyond 30°; ``info["error"]`` says which).
 
     **Truncation**: at ``duration`` (20 s; a scenario's own), i.e. ``max_episode_steps`` = duration × rate
-    (1000 at the default 50 Hz), both by the registered ``TimeLimit`` and by the environment itself.
+    (500 at the default 25 Hz), both by the registered ``TimeLimit`` and by the environment itself.
 
-    **Rate.** Physics at 2 ms (the models' timestep), control at 50 Hz (``frame_skip`` = 10). Law (11) is a
-    continuous-time law: at 50 Hz its linear closed-loop rates (≤ 5 /s with λ = diag(8, 10, 10), u_max = 1.5 m/s)
-    are 0.1 per step, well inside the zero-order-hold stability limit; inside a safety zone the stiff penalty
-    chatters at any practical rate, by u_max/rate = 3 cm a step. 50 Hz keeps episodes at 1000 steps for RL.
+    **Rate.** Physics at 2 ms (the models' timestep), control at 25 Hz (``frame_skip`` = 20). Law (11) is a
+    continuous-time law, but its linear closed-loop rates (≤ 5 /s with λ = diag(8, 10, 10), u_max = 1.5 m/s) are
+    0.2 per step at 25 Hz, well inside the zero-order-hold stability limit of 2; inside a safety zone the stiff
+    penalty chatters at any practical rate, by u_max/rate = 6 cm a step. Measured on the 100 seeded default tasks,
+    law (11) does equally well at 25, 50 and 100 Hz (63 %, 66 %, 63 % success, no collision at any), so the rate
+    that gives RL 500-step episodes (and the physics most of the time) is the default; ``control_rate`` changes it
+    (it must divide the timestep into whole steps: 25, 50, 100, 125, 250 Hz ...).
 
     **Parameters** (keyword arguments): ``scenario`` (path or :class:`~omnisim.scenario.Scenario`), ``vehicle``
     ("omni3"), ``n_obstacles`` (3), ``task`` (a :class:`TaskDistribution` or mapping), ``u_max`` (1.5 m/s),
     ``gains`` ((8, 10, 10): the paper's λ for simulations 2-4), ``epsilon`` (1 m, the paper's ε), ``penalty_c``
     (default: the smallest integer above the bound (14) for the worst task of the distribution, D = 10 m along the
     larger gain and |e_θ| = π: c = 679, so Theorem 2's guarantee c^j ≥ ε/10 holds for every drawn task and c is one
-    constant the policy knows; a scenario's own c otherwise), ``control_rate`` (50 Hz), ``timestep`` (0.002 s),
-    ``duration`` (20 s), ``sensor_range`` (2 m), ``n_observed`` (K), ``reward`` (:class:`RewardWeights` or
+    constant the policy knows; a scenario's own c otherwise), ``control_rate`` (25 Hz), ``timestep`` (0.002 s),
+    ``duration`` (20 s), ``sensor_range`` (ε), ``n_observed`` (K), ``reward`` (:class:`RewardWeights` or
     mapping), ``success`` (:class:`SuccessCriteria` or mapping), ``render_mode`` (None or "rgb_array"),
     ``width``, ``height`` (480 × 480 px).
 
@@ -478,7 +491,7 @@ class OmniNavEnv(gym.Env):
     **Version history**: v0 (omnisim 0.1): first version.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 50}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(
         self,
@@ -495,7 +508,7 @@ class OmniNavEnv(gym.Env):
         control_rate: float | None = None,
         timestep: float | None = None,
         duration: float | None = None,
-        sensor_range: float = 2.0,
+        sensor_range: float | None = None,
         n_observed: int | None = None,
         reward: RewardWeights | Mapping[str, Any] | None = None,
         success: SuccessCriteria | Mapping[str, Any] | None = None,
@@ -531,7 +544,7 @@ class OmniNavEnv(gym.Env):
         self.gains = tuple(_finite("gains", g, positive=True) for g in lam)
         if len(self.gains) != 3:
             raise ControllerError(f"OmniNav: gains must be three positive numbers, got {lam!r}")
-        rate = control_rate if control_rate is not None else (sc.spec.controller.rate if sc else 50.0)
+        rate = control_rate if control_rate is not None else (sc.spec.controller.rate if sc else 25.0)
         self.control_rate = _finite("control_rate", rate, positive=True)
         dt = timestep if timestep is not None else (sc.spec.simulation.timestep if sc else 0.002)
         self.timestep = _finite("timestep", dt, positive=True)
@@ -548,7 +561,6 @@ class OmniNavEnv(gym.Env):
             positive=True,
         )
         self.max_steps = episode_steps(self.duration, self.control_rate)
-        self.sensor_range = _finite("sensor_range", sensor_range, positive=True)
 
         if sc is not None:
             self.task_distribution = None
@@ -571,6 +583,10 @@ class OmniNavEnv(gym.Env):
         if sc is not None and vehicle is not None:
             raise ScenarioError(f"{sc.path or sc.name}: vehicle comes from the scenario file")
 
+        #: How far the observation sees constraints [m]: ε by default, what law (11) uses.
+        self.sensor_range = _finite(
+            "sensor_range", self.epsilon if sensor_range is None else sensor_range, positive=True
+        )
         self.world = World(self.vehicle, obstacles, self.epsilon, q0, self.timestep)
         self.geometry: VehicleGeometry = self.world.geometry
         if sc is None and c is None:
@@ -619,12 +635,11 @@ class OmniNavEnv(gym.Env):
         pos = size + v_bar * span + 1.0
         head = h_max + w_bar * span + math.pi
         big_r = self.geometry.circumradius + 0.1
-        low = [-pos, -pos, -head, -1.0, -1.0, -2.0 * v_bar - 1.0, -2.0 * v_bar - 1.0, -2.0 * w_bar - 1.0]
-        high = [-x for x in low]
-        low[3:5] = [-1.0, -1.0]
-        high[3:5] = [1.0, 1.0]
-        row_lo = [-(r_max + 1.0), -1.0, -1.0, -big_r]
-        row_hi = [self.sensor_range, 1.0, 1.0, big_r]
+        vb, wb = 2.0 * v_bar + 1.0, 2.0 * w_bar + 1.0
+        high = [pos, pos, head, 1.0, 1.0, vb, vb, wb, pos, pos, vb, vb, wb]
+        low = [-x for x in high]
+        row_lo = [-(r_max + 1.0), -1.0, -1.0, -big_r, -1.0, -1.0]
+        row_hi = [self.sensor_range, 1.0, 1.0, big_r, 1.0, 1.0]
         k = self.layout.n_constraints
         self._row_low, self._row_high = np.array(row_lo), np.array(row_hi)
         self._obs_low = np.array(low + row_lo * k, dtype=np.float64)
@@ -649,6 +664,7 @@ class OmniNavEnv(gym.Env):
         self._warnings = w.data.warning.number
         self._cos_tilt = math.cos(MAX_TILT)
         self._contact_reach = _contact_reach(w)
+        self._rot = np.zeros((2, 2))
         self._pad_rows = np.zeros((self.layout.n_constraints, self.layout.ROW))
         self._pad_rows[:, 0] = self.sensor_range
         self._rows[:] = self._pad_rows
@@ -729,7 +745,8 @@ class OmniNavEnv(gym.Env):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         a = self._a
         a[:] = action  # float64; raises on a wrong shape
-        np.clip(a, -1.0, 1.0, out=a)
+        np.minimum(a, 1.0, out=a)  # NaN stays NaN (refused below)
+        np.maximum(a, -1.0, out=a)
         sq = float(a @ a)
         if not math.isfinite(sq):
             raise ControllerError(f"OmniNav: the action must be finite, got {np.asarray(action).tolist()!r}")
@@ -768,7 +785,22 @@ class OmniNavEnv(gym.Env):
         gx, gy, gth = self._goal_xyz
         ex, ey, eth = x - gx, y - gy, th - gth
         obs = self._obs
-        obs[:8] = (ex, ey, eth, math.sin(th), math.cos(th), vx, vy, wz)
+        sn, cs = math.sin(th), math.cos(th)
+        obs[:13] = (
+            ex,
+            ey,
+            eth,
+            sn,
+            cs,
+            vx,
+            vy,
+            wz,
+            cs * ex + sn * ey,
+            cs * ey - sn * ex,
+            cs * vx + sn * vy,
+            cs * vy - sn * vx,
+            wz,
+        )
         eps = self.epsilon
         n_active = 0
         dmin = math.inf
@@ -778,12 +810,17 @@ class OmniNavEnv(gym.Env):
             dmin = float(dist.min())
             rows = self._rows
             if dmin <= self.sensor_range and rows.shape[0]:
-                order = np.argsort(dist, kind="stable")[: rows.shape[0]]
+                order = dist.argsort(kind="stable")[: rows.shape[0]]
                 m = order.shape[0]
                 rows[:m, 0] = dist[order]
-                rows[:m, 1:] = con.gradient[order]
-                np.minimum(rows[:, 0], self.sensor_range, out=rows[:, 0])
-                np.clip(rows, self._row_low, self._row_high, out=rows)  # unit normals may exceed 1 by rounding
+                rows[:m, 1:4] = con.gradient[order]
+                rot = self._rot  # n_body = R(θ)ᵀ n, as rows: n @ R(θ)
+                rot[0, 0] = rot[1, 1] = cs
+                rot[0, 1], rot[1, 0] = -sn, sn
+                np.matmul(rows[:, 1:3], rot, out=rows[:, 4:6])
+                # into the bounds: +inf (beyond the range) becomes the range; rounding can push |n| past 1
+                np.minimum(rows, self._row_high, out=rows)
+                np.maximum(rows, self._row_low, out=rows)
                 self._padded = False
             elif not self._padded:
                 rows[:] = self._pad_rows
@@ -905,7 +942,7 @@ class OmniNavEnv(gym.Env):
 def make_env(scenario: str | Path | Scenario | None = None, **kwargs: Any) -> gym.Env:
     """``gymnasium.make(ENV_ID, ...)`` with ``max_episode_steps`` = the task's duration × control rate.
 
-    For drawn tasks that is 1000 at the defaults; for a scenario, its ``simulation.duration`` at its
+    For drawn tasks that is 500 at the defaults; for a scenario, its ``simulation.duration`` at its
     ``controller.rate`` (unless ``duration``/``control_rate`` are given).
     """
     import omnisim  # noqa: F401  (registration)
@@ -917,7 +954,7 @@ def make_env(scenario: str | Path | Scenario | None = None, **kwargs: Any) -> gy
         kwargs["scenario"] = sc
     else:
         duration = kwargs.get("duration") or 20.0
-        rate = kwargs.get("control_rate") or 50.0
+        rate = kwargs.get("control_rate") or 25.0
     return gym.make(ENV_ID, max_episode_steps=episode_steps(duration, rate), **kwargs)
 
 

@@ -57,14 +57,14 @@ def test_import_registers_without_mujoco() -> None:
         """
     )
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ["False", "True", "1000"]
+    assert out.stdout.split() == ["False", "True", "500"]
 
 
 def test_make_gives_the_documented_env(env: gym.Env) -> None:
     base = env.unwrapped
     assert isinstance(base, OmniNavEnv)
-    assert env.spec.id == ENV_ID and env.spec.max_episode_steps == 1000
-    assert base.frame_skip == 10 and base.dt == pytest.approx(0.02) and base.max_steps == 1000
+    assert env.spec.id == ENV_ID and env.spec.max_episode_steps == 500
+    assert base.frame_skip == 20 and base.dt == pytest.approx(0.04) and base.max_steps == 500
     assert base.u_max == 1.5 and base.gains == (8.0, 10.0, 10.0) and base.epsilon == 1.0
     # c: the bound (14) for the worst drawn task, D = 10 m along λ2 = 10 and |e_θ| = π
     assert base.penalty.c == math.floor(0.5 * (10 * 100 + 10 * math.pi**2) / 0.81) + 1 == 679
@@ -112,7 +112,7 @@ def _assert_identical(a: list, b: list) -> None:
 
 
 def test_same_seed_same_actions_identical_episodes() -> None:
-    actions = np.random.default_rng(7).uniform(-1, 1, (1000, 3)).astype(np.float32)
+    actions = np.random.default_rng(7).uniform(-1, 1, (500, 3)).astype(np.float32)
     e1, e2 = make_env(), make_env()
     first = _episode(e1, 11, actions)
     e2.reset(seed=3)  # another task first: nothing of it may leak into the next episode
@@ -131,7 +131,7 @@ def test_spaces_and_observation_contents(env: gym.Env) -> None:
     base = env.unwrapped
     assert env.action_space == gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
     space = env.observation_space
-    assert space.dtype == np.float64 and space.shape == (8 + 4 * 9,)
+    assert space.dtype == np.float64 and space.shape == (13 + 6 * 9,)
     assert np.all(np.isfinite(space.low)) and np.all(np.isfinite(space.high))
     lay = base.layout
     rng = np.random.default_rng(0)
@@ -144,10 +144,15 @@ def test_spaces_and_observation_contents(env: gym.Env) -> None:
         np.testing.assert_array_equal(obs[lay.ERROR], q - base.goal)
         assert obs[lay.SIN] == math.sin(q[2]) and obs[lay.COS] == math.cos(q[2])
         np.testing.assert_allclose(obs[lay.RATE], base.world.pose_rate())
+        rot = np.array([[obs[lay.COS], -obs[lay.SIN]], [obs[lay.SIN], obs[lay.COS]]])  # R(θ)
+        np.testing.assert_allclose(obs[lay.BODY_ERROR], rot.T @ obs[0:2], atol=1e-12)
+        np.testing.assert_allclose(obs[lay.BODY_TWIST], [*(rot.T @ obs[5:7]), obs[7]], atol=1e-12)
+        rows = obs[lay.CONSTRAINTS :].reshape(lay.n_constraints, lay.ROW)
+        np.testing.assert_allclose(rows[:, 4:6], rows[:, 1:3] @ rot, atol=1e-12)
         dist, grad = lay.constraints(obs)
         assert np.all(np.diff(dist) >= 0)  # nearest first
         far = dist >= base.sensor_range
-        assert np.all(dist[far] == base.sensor_range) and np.all(grad[far] == 0)
+        assert np.all(dist[far] == base.sensor_range) and np.all(grad[far] == 0) and np.all(rows[far, 4:] == 0)
         near = ~far
         if near.any():
             seen_near += 1
@@ -155,7 +160,7 @@ def test_spaces_and_observation_contents(env: gym.Env) -> None:
             assert info["min_clearance"] == dist[0]
         else:
             assert info["min_clearance"] == base.sensor_range
-        assert info["n_active"] == int(np.count_nonzero(dist <= base.epsilon))
+        assert info["n_active"] == int(np.count_nonzero(dist[near] <= base.epsilon))
         if term or trunc:
             break
     assert seen_near > 0

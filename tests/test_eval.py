@@ -14,7 +14,7 @@ from omnisim.evaluation import Classification, classify, evaluate, format_table,
 from omnisim.policies import LyapunovPolicy, RandomPolicy, ZeroPolicy
 
 PAPER = Path(__file__).resolve().parent.parent / "scenarios" / "paper"
-DT = 0.02
+DT = 0.04
 
 
 def _series(speed: list[float], distance: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -22,7 +22,7 @@ def _series(speed: list[float], distance: list[float]) -> tuple[np.ndarray, np.n
 
 
 def test_classification_rules() -> None:
-    n = 1000
+    n = 500
     info = {"is_success": False, "collided": False, "error": ""}
     # stopped for the last 1.5 s, away from the goal: stuck
     v, w, d = _series([1.0] * (n - 80) + [0.01] * 80, list(np.linspace(8, 3, n)))
@@ -67,7 +67,7 @@ def test_every_policy_runs_the_same_tasks() -> None:
         by_seed.setdefault(seed, []).append(task)
     assert all(len(ts) == 3 and ts[0] == ts[1] == ts[2] for ts in by_seed.values())
     zero = [r for r in records if r.policy == "zero"]
-    assert all(r.outcome == "stuck" and r.effort == 0.0 and r.steps == 1000 for r in zero)
+    assert all(r.outcome == "stuck" and r.effort == 0.0 and r.steps == 500 for r in zero)
     assert all(r.time_to_goal is None for r in zero)
     summary = summarize(records)
     assert summary["zero"]["success_rate"] == 0.0 and summary["zero"]["outcomes"]["stuck"] == 2
@@ -87,7 +87,7 @@ def test_cli_eval_table_and_json(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert "lyapunov" in text and "zero" in text and "success" in text
     doc = json.loads(out.read_text())
     assert doc["seeds"] == [5, 6, 7]
-    assert doc["env"]["penalty_c"] == 679.0 and doc["env"]["control_rate"] == 50.0
+    assert doc["env"]["penalty_c"] == 679.0 and doc["env"]["control_rate"] == 25.0
     assert set(doc["summary"]) == {"lyapunov", "zero"}
     for s in doc["summary"].values():
         assert sum(s["outcomes"].values()) == s["episodes"] == 3

@@ -134,7 +134,7 @@ def test_sb3_adapter_loads_a_saved_model_and_checks_spaces(tmp_path: Path, env: 
     assert action in env.action_space
     np.testing.assert_array_equal(action, model.predict(obs, deterministic=True)[0])
     other = make_env(n_obstacles=1)
-    with pytest.raises(OmnisimError, match=r"trained for observations \(44,\)"):
+    with pytest.raises(OmnisimError, match=r"trained for observations \(67,\)"):
         SB3Policy(path, other)
     other.close()
     (tmp_path / "junk.zip").write_bytes(b"not a zip")
