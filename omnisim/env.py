@@ -578,7 +578,7 @@ class OmniNavEnv(gym.Env):
             self.vehicle = "omni3" if vehicle is None else vehicle
             self.epsilon = _finite("epsilon", 1.0 if epsilon is None else epsilon, positive=True)
             c = penalty_c
-            obstacles = tuple(Circle((_FAR + 10.0 * k, _FAR), 1.0) for k in range(dist.n_obstacles))
+            obstacles = tuple(Circle((_FAR + 10.0 * j, _FAR), 1.0) for j in range(dist.n_obstacles))
             q0 = (0.0, 0.0, 0.0)
         if sc is not None and vehicle is not None:
             raise ScenarioError(f"{sc.path or sc.name}: vehicle comes from the scenario file")

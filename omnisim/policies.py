@@ -51,7 +51,7 @@ class LyapunovPolicy:
     The controller is :class:`omnisim.control.LyapunovController`, the one the twin and the physics loop use. From
     the observation: the heading θ = atan2(sin θ, cos θ) (J depends on θ only through them), e = observation[0:3],
     so the controller is evaluated at q = (e_x, e_y, θ) with the goal (0, 0, θ - e_θ); the constraints are the
-    observed rows (padded rows read c = sensor range > ε: inactive, no contribution).
+    observed rows (padded rows read c = sensor range ≥ ε, gradient 0: they contribute nothing to ∂U/∂q).
     """
 
     name = "lyapunov"

@@ -16,6 +16,7 @@ import pytest
 
 import omnisim  # noqa: F401  (registers the environment)
 from omnisim.env import (
+    DEFAULT_MAX_EPISODE_STEPS,
     ENV_ID,
     ObservationLayout,
     OmniNavEnv,
@@ -63,7 +64,7 @@ def test_import_registers_without_mujoco() -> None:
 def test_make_gives_the_documented_env(env: gym.Env) -> None:
     base = env.unwrapped
     assert isinstance(base, OmniNavEnv)
-    assert env.spec.id == ENV_ID and env.spec.max_episode_steps == 500
+    assert env.spec.id == ENV_ID and env.spec.max_episode_steps == DEFAULT_MAX_EPISODE_STEPS == 500
     assert base.frame_skip == 20 and base.dt == pytest.approx(0.04) and base.max_steps == 500
     assert base.u_max == 1.5 and base.gains == (8.0, 10.0, 10.0) and base.epsilon == 1.0
     # c: the bound (14) for the worst drawn task, D = 10 m along λ2 = 10 and |e_θ| = π
