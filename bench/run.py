@@ -23,14 +23,17 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 import mujoco
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "bench"))
@@ -127,10 +130,26 @@ def paper_suite(runs: int, out: Path) -> dict[str, float]:
     return {"wall_s": median([_time_command(cmd) for _ in range(runs)])}
 
 
-def batch_scaling(runs: int, out: Path) -> dict[str, float]:
-    cmd = [sys.executable, "-m", "omnisim", "run", *map(str, ALL_SCENARIOS), "--no-record", "--out", str(out)]
-    res = paired([*cmd, "-j", "2"], [*cmd, "-j", "1"], runs)
-    return {"scenarios": len(ALL_SCENARIOS), "j2_s": res["a_s"], "j1_s": res["b_s"], "throughput": 1.0 / res["ratio"]}
+def batch_scaling(runs: int, out: Path, copies: int = 2) -> dict[str, float]:
+    """A batch of every shipped scenario, ``copies`` times (renamed copies), on 2 workers against 1."""
+    folder = Path(tempfile.mkdtemp(prefix="omnisim-bench-batch-"))
+    files = []
+    for copy in range(copies):
+        for path in ALL_SCENARIOS:
+            doc = yaml.safe_load(path.read_text())
+            doc["name"] = f"{doc.get('name', path.stem)}-{copy}"
+            vehicle = doc["vehicle"]
+            if vehicle not in ("omni3", "omni4"):
+                doc["vehicle"] = str((path.parent / vehicle).resolve())
+            target = folder / f"{doc['name']}.yaml"
+            target.write_text(yaml.safe_dump(doc))
+            files.append(str(target))
+    cmd = [sys.executable, "-m", "omnisim", "run", *files, "--no-record", "--out", str(out)]
+    try:
+        res = paired([*cmd, "-j", "2"], [*cmd, "-j", "1"], runs)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return {"scenarios": len(files), "j2_s": res["a_s"], "j1_s": res["b_s"], "throughput": 1.0 / res["ratio"]}
 
 
 def env_ratio(runs: int) -> dict[str, float] | None:
@@ -184,9 +203,7 @@ def table(results: dict[str, Any]) -> str:
         )
     suite = results.get("suite")
     if suite:
-        rows.append(
-            f"| `omnisim run scenarios/paper/*.yaml` (both modes, recordings) | {suite['wall_s']:.2f} s |"
-        )
+        rows.append(f"| `omnisim run scenarios/paper/*.yaml` (both modes, recordings) | {suite['wall_s']:.2f} s |")
     env = results.get("env")
     if env:
         rows.append(f"| env steps/s × frame_skip / bare `mj_step` | {env['ratio']:.3f}× |")
