@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -166,7 +167,8 @@ def _rss_mb() -> float:
 
 
 def soak(duration: float = 3600.0) -> dict[str, float]:
-    """One long physics run; RSS when 1 and 60 simulated minutes have passed."""
+    """One long physics run; RSS when 1 and 59.4 simulated minutes have passed (the loop's last progress report,
+    at 99 %), and the peak RSS of the whole run, post-processing included."""
     sc = load_scenario(PAPER / "4-cluttered.yaml").override(simulation={"duration": duration, "mode": "physics"})
     marks: dict[str, float] = {}
 
@@ -174,13 +176,20 @@ def soak(duration: float = 3600.0) -> dict[str, float]:
         minute = frac * duration / 60.0
         if minute >= 1.0 and "rss_1min_mb" not in marks:
             marks["rss_1min_mb"] = _rss_mb()
-        if minute >= 59.99:
+        if 0.99 <= frac < 1.0:
             marks["rss_60min_mb"] = _rss_mb()
 
     before = _rss_mb()
     t0 = time.perf_counter()
     run_physics(sc, progress=progress)
-    return {"sim_time_s": duration, "wall_s": time.perf_counter() - t0, "rss_start_mb": before, **marks}
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3
+    return {
+        "sim_time_s": duration,
+        "wall_s": time.perf_counter() - t0,
+        "rss_start_mb": before,
+        "peak_rss_mb": peak,
+        **marks,
+    }
 
 
 def table(results: dict[str, Any]) -> str:
@@ -217,7 +226,8 @@ def table(results: dict[str, Any]) -> str:
     if sk:
         rows.append(
             f"| soak, {sk['sim_time_s'] / 60:.0f} simulated minutes in {sk['wall_s']:.0f} s "
-            f"| RSS {sk.get('rss_1min_mb', 0):.0f} MB at 1 min, {sk.get('rss_60min_mb', 0):.0f} MB at 60 min |"
+            f"| RSS {sk.get('rss_1min_mb', 0):.0f} MB at 1 min, {sk.get('rss_60min_mb', 0):.0f} MB at 59.4 min "
+            f"(peak {sk['peak_rss_mb']:.0f} MB) |"
         )
     return "\n".join(rows)
 

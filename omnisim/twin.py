@@ -142,8 +142,13 @@ def exact_clearance(
         exact = field if is_exact else CircleField(field.geometry, field.obstacles)
     if exact is None or not exact.obstacles:
         return np.full(q.shape[0], math.nan)
-    dist = exact.evaluate_many(q)[0]
-    return np.min(dist, axis=-1)
+    out = np.empty(q.shape[0])
+    for i in range(0, q.shape[0], _CHUNK):  # in chunks: an hour at 100 Hz would need ~0.5 GB at once
+        out[i : i + _CHUNK] = np.min(exact.evaluate_many(q[i : i + _CHUNK])[0], axis=-1)
+    return out
+
+
+_CHUNK = 4096
 
 
 def simulate_twin_acceleration(
