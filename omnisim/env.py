@@ -672,6 +672,7 @@ class OmniNavEnv(gym.Env):
         self._goal_xyz = (0.0, 0.0, 0.0)
         self.field = MujocoObstacleField(w, self.sensor_range) if len(w.obstacles) else None
         self._n_con = self.field.n_constraints if self.field is not None else 0
+        self._set_screen()
         self._steps = 0
         self._phi = 0.0
 
@@ -702,9 +703,15 @@ class OmniNavEnv(gym.Env):
         w.obstacles = task.obstacles
         w.q0 = task.start
         self.field = MujocoObstacleField(w, self.sensor_range) if len(w.obstacles) else None
+        self._set_screen()
         self._goal[:] = task.goal
         self._goal_xyz = task.goal
         self._task = task
+
+    def _set_screen(self) -> None:
+        """Per obstacle, the centre distance beyond which no side is within the sensor range (+1 cm for tilt)."""
+        reach = self.geometry.circumradius + float(np.max(self.world.side_radius, initial=0.0)) + self.sensor_range
+        self._screen = [(c.center[0], c.center[1], c.radius + reach + 0.01) for c in self.world.obstacles]
 
     # --- the Gymnasium API -------------------------------------------------------------------------------------
     @property
@@ -804,7 +811,7 @@ class OmniNavEnv(gym.Env):
         eps = self.epsilon
         n_active = 0
         dmin = math.inf
-        if self._n_con:
+        if self._n_con and any(math.hypot(x - cx, y - cy) <= far for cx, cy, far in self._screen):
             con = self.field.evaluate(q)
             dist = con.distance
             dmin = float(dist.min())
@@ -827,6 +834,9 @@ class OmniNavEnv(gym.Env):
                 self._padded = True
             if dmin <= eps:
                 n_active = int(np.count_nonzero(dist <= eps))
+        elif not self._padded:  # every obstacle out of reach (the field's own screen, without calling it)
+            self._rows[:] = self._pad_rows
+            self._padded = True
         # contacts between the platform and an obstacle: none is possible while every side is farther than the
         # platform's geoms reach beyond its sides (then the contact list is not read)
         contact = False
