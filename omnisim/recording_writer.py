@@ -117,6 +117,8 @@ def _kill() -> None:
 def main() -> int:
     """The child: import Rerun, then write each requested recording until end of input."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    with contextlib.suppress(OSError):
+        os.nice(10)  # where the CPUs are busy, the simulation goes first: the import only has to beat its end
     replies = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     import rerun  # noqa: F401  (the reason this process exists: import it while the parent simulates)
