@@ -129,6 +129,8 @@ class MujocoObstacleField:
         limit = reach + _TILT_MARGIN
         pairs = []
         for k, (ox0, oy0, radius) in enumerate(self._obs_list):
+            if math.hypot(x - ox0, y - oy0) > self._screen[k][2]:
+                continue  # this obstacle is out of every side's reach
             for i, (ax, ay, ex, ey) in enumerate(segs):
                 t = ((ox0 - ax) * ex + (oy0 - ay) * ey) / (ex * ex + ey * ey)
                 t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
