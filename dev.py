@@ -6,7 +6,9 @@
     python3 dev.py bench [ARGS]                         # the benchmarks
 
 The environment is rebuilt when ``pyproject.toml`` changes. Extras to install can be given in
-``OMNISIM_EXTRAS`` (default ``test``; e.g. ``test,learn`` for Stable-Baselines3).
+``OMNISIM_EXTRAS`` (default ``test``; e.g. ``test,learn`` for Stable-Baselines3), and extras to try in
+``OMNISIM_OPTIONAL_EXTRAS`` (installed when they can be, skipped with a note when not: CI uses it for ``learn``,
+whose torch is large and may not be available everywhere; the tests that need it skip without it).
 """
 
 from __future__ import annotations
@@ -26,7 +28,10 @@ PYTHON = BIN / ("python.exe" if os.name == "nt" else "python")
 
 def ensure_environment() -> None:
     extras = os.environ.get("OMNISIM_EXTRAS", "test")
-    stamp_text = hashlib.sha256((ROOT / "pyproject.toml").read_bytes() + extras.encode()).hexdigest()
+    optional = [e for e in os.environ.get("OMNISIM_OPTIONAL_EXTRAS", "").split(",") if e]
+    stamp_text = hashlib.sha256(
+        (ROOT / "pyproject.toml").read_bytes() + extras.encode() + ",".join(optional).encode()
+    ).hexdigest()
     stamp = VENV / ".omnisim-installed"
     if PYTHON.exists() and stamp.exists() and stamp.read_text() == stamp_text:
         return
@@ -36,6 +41,10 @@ def ensure_environment() -> None:
     print(f"dev.py: installing omnisim[{extras}] into {VENV}", file=sys.stderr)
     subprocess.run([str(PYTHON), "-m", "pip", "install", "-q", "--upgrade", "pip"], check=True)
     subprocess.run([str(PYTHON), "-m", "pip", "install", "-q", "-e", f"{ROOT}[{extras}]"], check=True)
+    for extra in optional:
+        print(f"dev.py: trying the optional extra {extra!r}", file=sys.stderr)
+        if subprocess.run([str(PYTHON), "-m", "pip", "install", "-q", "-e", f"{ROOT}[{extra}]"]).returncode != 0:
+            print(f"dev.py: the optional extra {extra!r} could not be installed; its tests will skip", file=sys.stderr)
     stamp.write_text(stamp_text)
 
 
