@@ -104,6 +104,41 @@ def replay_rate(env, episodes: list[tuple[int, np.ndarray]], steps: int) -> floa
     return steps * k / elapsed
 
 
+def measure(
+    runs: int = 5, steps: int = 3000, episodes: int = 4, resets: bool = False, env_kwargs: dict | None = None
+) -> dict[str, float]:
+    """Env steps/s × frame_skip against the bare mj_step rate (constant control, and a replay of the env's own
+    controls), interleaved ``runs`` times; medians."""
+    env = make_env(**(env_kwargs or {}))
+    base = env.unwrapped
+    k = base.frame_skip
+    recorded = record_actions(env, list(range(episodes)))
+    ctrl = base.geometry.wheel_matrix_body() @ np.asarray(TWIST) / base.geometry.wheel_radius  # [rad/s]
+    env_rates, bare_rates, replay_rates = [], [], []
+    for _ in range(runs):  # interleaved: the same machine state for all three
+        env_rates.append(env_rate(env, recorded, steps, resets))
+        bare_rates.append(bare_rate(base.world.model, ctrl, steps * k))
+        replay_rates.append(replay_rate(env, recorded, steps))
+    env.close()
+    env_steps = statistics.median(env_rates)
+    bare = statistics.median(bare_rates)
+    replay = statistics.median(replay_rates)
+    return {
+        "env_steps_per_s": env_steps,
+        "frame_skip": k,
+        "env_physics_steps_per_s": env_steps * k,
+        "bare_mj_step_per_s": bare,
+        "ratio": env_steps * k / bare,
+        "replay_mj_step_per_s": replay,
+        "ratio_to_replay": env_steps * k / replay,
+        "resets_included": resets,
+        "runs": runs,
+        "steps": steps,
+        "env_us_per_step": 1e6 / env_steps,
+        "bare_us_per_control_period": 1e6 * k / bare,
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=3000, help="env steps per run")
@@ -116,34 +151,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
 
-    env = make_env(**json.loads(args.env))
-    base = env.unwrapped
-    k = base.frame_skip
-    episodes = record_actions(env, list(range(args.episodes)))
-    ctrl = base.geometry.wheel_matrix_body() @ np.asarray(TWIST) / base.geometry.wheel_radius  # [rad/s]
-    env_rates, bare_rates, replay_rates = [], [], []
-    for _ in range(args.runs):  # interleaved: the same machine state for all three
-        env_rates.append(env_rate(env, episodes, args.steps, args.resets))
-        bare_rates.append(bare_rate(base.world.model, ctrl, args.steps * k))
-        replay_rates.append(replay_rate(env, episodes, args.steps))
-    env_steps = statistics.median(env_rates)
-    bare = statistics.median(bare_rates)
-    replay = statistics.median(replay_rates)
-    ratio = env_steps * k / bare
-    doc = {
-        "env_steps_per_s": env_steps,
-        "frame_skip": k,
-        "env_physics_steps_per_s": env_steps * k,
-        "bare_mj_step_per_s": bare,
-        "ratio": ratio,
-        "replay_mj_step_per_s": replay,
-        "ratio_to_replay": env_steps * k / replay,
-        "resets_included": args.resets,
-        "runs": args.runs,
-        "steps": args.steps,
-        "env_us_per_step": 1e6 / env_steps,
-        "bare_us_per_control_period": 1e6 * k / bare,
-    }
+    doc = measure(args.runs, args.steps, args.episodes, args.resets, json.loads(args.env))
+    env_steps, k, bare, replay, ratio = (
+        doc["env_steps_per_s"],
+        doc["frame_skip"],
+        doc["bare_mj_step_per_s"],
+        doc["replay_mj_step_per_s"],
+        doc["ratio"],
+    )
     if args.json:
         json.dump(doc, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -158,7 +173,6 @@ def main(argv: list[str] | None = None) -> int:
             f"bare replay of the env's own controls (the same physical states): {replay:.0f} mj_step/s, "
             f"{1e6 * k / replay:.1f} µs per control period; env / replay = {env_steps * k / replay:.3f}"
         )
-    env.close()
     return 0
 
 

@@ -158,7 +158,7 @@ def env_ratio(runs: int) -> dict[str, float] | None:
         import bench_env
     except ImportError:
         return None
-    return bench_env.measure(runs=runs) if hasattr(bench_env, "measure") else None
+    return bench_env.measure(runs=runs)
 
 
 def _rss_mb() -> float:
@@ -215,7 +215,10 @@ def table(results: dict[str, Any]) -> str:
         rows.append(f"| `omnisim run scenarios/paper/*.yaml` (both modes, recordings) | {suite['wall_s']:.2f} s |")
     env = results.get("env")
     if env:
-        rows.append(f"| env steps/s × frame_skip / bare `mj_step` | {env['ratio']:.3f}× |")
+        rows.append(
+            f"| env steps/s × frame_skip / bare `mj_step` (constant control; replay of the env's controls) "
+            f"| {env['ratio']:.3f} ; {env['ratio_to_replay']:.3f} |"
+        )
     bt = results.get("batch")
     if bt:
         rows.append(
