@@ -154,12 +154,28 @@ class Penalty:
         return self.c * float(np.sum(gap * gap))
 
     def gradient(self, constraints: Constraints) -> tuple[np.ndarray, float, int]:
-        """(∂U/∂q (3,), U, N' the number of active constraints) at the given constraints."""
-        gap = np.minimum(constraints.distance - self.epsilon, 0.0)  # (c^j - ε) where active, else 0 (+inf too)
-        n_active = int(np.count_nonzero(gap))
+        """(∂U/∂q (3,), U, N' the number of active constraints) at the given constraints.
+
+        ``∂U/∂q = 2c Σ_{c^j ≤ ε} (c^j - ε) ∂c^j/∂q``. Written with Python floats: N is small and the physics loop
+        calls this at every control instant.
+        """
+        eps = self.epsilon
+        pen = b0 = b1 = b2 = 0.0
+        n_active = 0
+        grads = constraints.gradient
+        for j, dj in enumerate(constraints.distance.tolist()):
+            if dj <= eps:
+                gap = dj - eps
+                pen += gap * gap
+                n_active += 1
+                gx, gy, gt = grads[j].tolist()
+                b0 += gap * gx
+                b1 += gap * gy
+                b2 += gap * gt
         if n_active == 0:
             return _ZERO3, 0.0, 0
-        return (2.0 * self.c) * (gap @ constraints.gradient), self.c * float(gap @ gap), n_active
+        two_c = 2.0 * self.c
+        return np.array((two_c * b0, two_c * b1, two_c * b2)), self.c * pen, n_active
 
 
 def penalty_bound(
@@ -350,22 +366,9 @@ class LyapunovController:
         v = 0.5 * (a0 * e0 + a1 * e1 + a2 * e2)
         pen, n_active, grad_u = 0.0, 0, _ZERO3
         if self.penalty is not None and constraints is not None and constraints.n:
-            eps = self.penalty.epsilon
-            two_c = 2.0 * self.penalty.c
-            b0 = b1 = b2 = 0.0
-            for j, dj in enumerate(constraints.distance.tolist()):
-                if dj <= eps:
-                    gap = dj - eps
-                    pen += gap * gap
-                    n_active += 1
-                    gx, gy, gt = constraints.gradient[j].tolist()
-                    b0 += gap * gx
-                    b1 += gap * gy
-                    b2 += gap * gt
+            grad_u, pen, n_active = self.penalty.gradient(constraints)
             if n_active:
-                pen *= self.penalty.c
-                b0, b1, b2 = two_c * b0, two_c * b1, two_c * b2
-                grad_u = np.array((b0, b1, b2))
+                b0, b1, b2 = grad_u.tolist()
                 a0, a1, a2 = a0 + b0, a1 + b1, a2 + b2
         # s = J(θ)ᵀ a with J(θ) = R(θ) J(0): rotate a into the body frame, then J(0)ᵀ
         c, sn = math.cos(theta), math.sin(theta)
