@@ -39,7 +39,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "bench"))
 
-from omnisim.runner import run_physics, run_twin  # noqa: E402
+from omnisim.runner import run_physics, run_twin, steps_per_control  # noqa: E402
 from omnisim.scenario import load_scenario  # noqa: E402
 from omnisim.world import World  # noqa: E402
 
@@ -60,7 +60,7 @@ def physics_rates(runs: int, steps: int) -> dict[str, float]:
 def loop_ratio(runs: int, scenario: Path = PAPER / "4-cluttered.yaml") -> dict[str, float]:
     """The physics loop against the bare stepping of the same model through the same controls, pair by pair."""
     sc = load_scenario(scenario).override(simulation={"mode": "physics"})
-    k_steps = round(1.0 / (sc.spec.controller.rate * sc.spec.simulation.timestep))
+    k_steps = steps_per_control(sc)
     loop, whole, bare = [], [], []
     for _ in range(runs):
         timings: dict[str, float] = {}

@@ -38,3 +38,13 @@ def jacobian(geometry: VehicleGeometry, theta: float) -> np.ndarray:
 def body_twist(geometry: VehicleGeometry, u: np.ndarray) -> np.ndarray:
     """The body-frame twist (v_x [m/s], v_y [m/s], ω [rad/s]) produced by rim speeds u [m/s]."""
     return geometry.body_jacobian @ np.asarray(u, dtype=float)
+
+
+def pose_rates(geometry: VehicleGeometry, theta: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """J(θ_k) u_k for every sample: headings (T,) [rad] and rim speeds (T, n) [m/s] to pose rates (T, 3).
+
+    Vectorised with J(θ) u = R(θ) J(0) u, for whole traces.
+    """
+    body = np.asarray(u, dtype=float) @ geometry.body_jacobian.T
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([c * body[:, 0] - s * body[:, 1], s * body[:, 0] + c * body[:, 1], body[:, 2]], axis=1)

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from omnisim.control import LyapunovController
-from omnisim.kinematics import jacobian
+from omnisim.kinematics import jacobian, pose_rates
 from omnisim.metrics import Tolerance, run_metrics, tracking_metrics
 from omnisim.obstacles import CircleField
 from omnisim.scenario import Scenario
@@ -193,20 +193,13 @@ def run_physics(
     )
     if error is not None:
         trace.info["error"] = error
-    trace.extra["velocity_error"] = trace.qdot - commanded_rates(geometry, trace.q[:, 2], trace.u)
+    trace.extra["velocity_error"] = trace.qdot - pose_rates(geometry, trace.q[:, 2], trace.u)
     if progress is not None:
         progress(1.0)
     if timings is not None:
         ended = time.perf_counter()
         timings.update(setup=loop_started - started, loop=loop_ended - loop_started, post=ended - loop_ended)
     return trace, world
-
-
-def commanded_rates(geometry, theta: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """J(θ_k) u_k for every sample (T,) and (T, n): the pose rates (T, 3) the commands ask for."""
-    body = u @ geometry.body_jacobian.T  # J(θ) u = R(θ) J(0) u
-    c, s = np.cos(theta), np.sin(theta)
-    return np.stack([c * body[:, 0] - s * body[:, 1], s * body[:, 0] + c * body[:, 1], body[:, 2]], axis=1)
 
 
 def _diverged(world, q: np.ndarray) -> str | None:

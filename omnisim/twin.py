@@ -22,7 +22,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from omnisim.control import AccelerationController, LyapunovController
-from omnisim.kinematics import jacobian
+from omnisim.kinematics import jacobian, pose_rates
 from omnisim.obstacles import CircleField, Constraints, ObstacleField
 from omnisim.trace import Trace
 
@@ -95,7 +95,6 @@ def _diagnose(
     n_con = 0 if field is None else field.n_constraints
     u = np.zeros((n_samples, n_wheels))
     s = np.zeros((n_samples, n_wheels))
-    qdot = np.zeros((n_samples, 3))
     v = np.zeros(n_samples)
     pen = np.zeros(n_samples)
     n_active = np.zeros(n_samples, dtype=np.int64)
@@ -107,10 +106,10 @@ def _diagnose(
         con = _constraints(field, q[k])
         out = controller(q[k], float(times[k]), con)
         u[k], s[k], v[k], pen[k], n_active[k], nu[k] = out.u, out.s, out.V, out.U, out.n_active, out.nu
-        qdot[k] = jacobian(geometry, float(q[k, 2])) @ out.u
         if con is not None and con.n:
             dist[k], pp[k], op[k] = con.distance, con.platform_point, con.obstacle_point
     clearance = exact_clearance(q, field, clearance_field)
+    qdot = pose_rates(geometry, q[:, 2], u)
     return Trace(
         mode="kinematic",
         goal=np.asarray(controller.goal, dtype=float),

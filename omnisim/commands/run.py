@@ -150,11 +150,13 @@ def run(args: argparse.Namespace) -> int:
     return 0 if not failed else 1
 
 
+def _line(outcome: Outcome) -> str:
+    """The summary line of a finished run (or of one that failed with an unexpected error)."""
+    return f"{outcome.name:<30.30} ERROR  {outcome.error}" if outcome.error else format_row(outcome.row)
+
+
 def _report(outcome: Outcome) -> None:
-    if outcome.error:
-        print(f"{outcome.name:<30.30} ERROR  {outcome.error}", flush=True)
-    else:
-        print(format_row(outcome.row), flush=True)
+    print(_line(outcome), flush=True)
 
 
 def _run_serial(jobs: list[Job]) -> list[Outcome]:
@@ -187,7 +189,7 @@ def _run_parallel(jobs: list[Job], workers: int) -> list[Outcome]:
                     task = bar.add_task("runs", total=len(futures))
                     for fut in as_completed(futures):
                         outcome = fut.result()
-                        bar.console.print(format_row(outcome.row) if not outcome.error else outcome.error)
+                        bar.console.print(_line(outcome))
                         bar.advance(task)
                         outcomes.append(outcome)
             else:
