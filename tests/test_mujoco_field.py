@@ -77,6 +77,12 @@ def test_order_is_obstacle_major_and_far_pairs_are_inactive():
     np.testing.assert_allclose(c.gradient[4], [1.0, 0.0, 0.0], atol=1e-9)
     far = mj.evaluate(np.array([40.0, 40.0, 1.0]))
     assert np.all(np.isinf(far.distance)) and far.min_distance() == math.inf
+    # the arrays handed to controllers are read-only, the shared "nothing in reach" value too
+    for value in (c, far):
+        for arr in (value.distance, value.gradient, value.platform_point, value.obstacle_point):
+            with pytest.raises(ValueError, match="read-only"):
+                arr[0] = 0.0
+    assert mj.evaluate(np.array([30.0, 30.0, 0.0])).distance[0] == math.inf
     with pytest.raises(ParameterError, match="reach"):
         MujocoObstacleField(world, reach=0.0)
 

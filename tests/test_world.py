@@ -47,6 +47,15 @@ def test_pose_rate_is_world_frame():
     world.set_rim_speeds(g.wheel_matrix_body() @ np.array([0.5, 0.0, 0.0]))  # body +x = world +y here
     world.step(500)
     np.testing.assert_allclose(world.pose_rate(), [0.0, 0.5, 0.0], atol=5e-3)
+    # read in one go (the physics loop's), the same pose and rate as read apart
+    world.set_rim_speeds(g.wheel_matrix_body() @ np.array([0.2, -0.3, 1.1]))
+    for _ in range(20):
+        world.step(7)
+        expected_rate = world.pose_rate()
+        pose, rate = world.pose_and_rate()
+        np.testing.assert_array_equal(rate, expected_rate)
+        np.testing.assert_array_equal(pose[:2], world.root_qpos[:2])
+    assert pose[2] == world.pose()[2] and pose[2] > math.pi / 2 + 0.1  # unwrapped alike, turning
 
 
 def test_contact_with_an_obstacle_is_reported():

@@ -280,7 +280,7 @@ class LyapunovController:
         Written with Python floats: for three or four wheels and a few constraints this is several times faster
         than small numpy arrays, and the physics loop calls it at every control instant.
         """
-        x, y, theta = (float(v) for v in q)
+        x, y, theta = q.tolist() if type(q) is np.ndarray else (float(v) for v in q)
         g0, g1, g2 = self._goal_t
         l0, l1, l2 = self._lam_t
         e0, e1, e2 = x - g0, y - g1, theta - g2

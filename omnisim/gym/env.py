@@ -345,8 +345,7 @@ class OmniNavEnv(gym.Env):
     def _measure(self) -> dict[str, Any]:
         """Read the state into the observation; the info of this instant (without reward terms)."""
         world = self.world
-        q = world.pose()
-        rate = world.pose_rate()
+        q, rate = world.pose_and_rate()
         x, y, _ = q.tolist()
         eps = self.epsilon
         n_active = 0

@@ -34,6 +34,11 @@ _SAME_POSE = 1e-9  # [m], [rad]: q is the simulated pose
 _TILT_MARGIN = 0.01  # [m]: how far a tilted or bouncing chassis' sides may lie from their upright projection
 
 
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
 class MujocoObstacleField:
     """The ``ObstacleField`` of a :class:`World`, measured by MuJoCo.
 
@@ -61,6 +66,9 @@ class MujocoObstacleField:
         n = self.n_constraints
         self._inf = np.full(n, math.inf)
         self._nan2 = np.full((n, 2), math.nan)
+        # every constraint beyond reach: one read-only value, returned as it is (most instants of a run)
+        self._nothing = Constraints(*(_frozen(a) for a in (self._inf.copy(), np.zeros((n, 3)), self._nan2.copy(),
+                                                             self._nan2.copy())))
         # per obstacle, the centre distance beyond which no side can be within reach: radius + the outline's
         # circumradius + the side radius + reach [m]
         geometry = world.geometry
@@ -90,18 +98,17 @@ class MujocoObstacleField:
         mujoco.mj_kinematics(self._model, self._scratch)
 
     def evaluate(self, q: np.ndarray) -> Constraints:
-        """The constraints at pose q = (x [m], y [m], θ [rad]); where they are measured: see the module docstring."""
+        """The constraints at pose q = (x [m], y [m], θ [rad]); where they are measured: see the module docstring.
+
+        The arrays are read-only (the value for "nothing within reach" is one object, returned again and again).
+        """
         n = self.n_constraints
         if n == 0:
             return Constraints.empty()
         q = [float(v) for v in q]
-        dist = self._inf.copy()
-        grad = np.zeros((n, 3))
-        pp = self._nan2.copy()
-        oo = self._nan2.copy()
         x, y = q[0], q[1]
         if all(math.hypot(x - cx, y - cy) > far for cx, cy, far in self._screen):
-            return Constraints(dist, grad, pp, oo)  # every obstacle out of reach: no query at all
+            return self._nothing  # every obstacle out of reach: no query at all
         # pre-filter: each side's axis at pose q, projected on the floor, against each obstacle's circle; the pair
         # is queried only if that distance (exact for an upright chassis, a tilt margin added) is within reach
         cth, sth = math.cos(q[2]), math.sin(q[2])
@@ -121,7 +128,11 @@ class MujocoObstacleField:
                 if math.hypot(ax + t * ex - ox0, ay + t * ey - oy0) - radius <= limit:
                     pairs.append((k, i))
         if not pairs:
-            return Constraints(dist, grad, pp, oo)
+            return self._nothing
+        dist = self._inf.copy()
+        grad = np.zeros((n, 3))
+        pp = self._nan2.copy()
+        oo = self._nan2.copy()
         self._place(q)
         m, d, ft = self._model, self._scratch, self._fromto
         n_sides = self._n_sides
@@ -149,4 +160,4 @@ class MujocoObstacleField:
             grad[j] = (nx, ny, rx * ny - ry * nx)
             pp[j] = (wx, wy)
             oo[j] = (ox, oy)
-        return Constraints(dist, grad, pp, oo)
+        return Constraints(_frozen(dist), _frozen(grad), _frozen(pp), _frozen(oo))

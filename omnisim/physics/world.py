@@ -81,6 +81,9 @@ class ObstacleContact:
         return self.contact
 
 
+_NO_CONTACT = ObstacleContact(False, 0.0)
+
+
 def _pose3(value: Sequence[float], name: str) -> tuple[float, float, float]:
     x, y, theta = vector("world", f"{name} (x [m], y [m], θ [rad])", value, 3).tolist()
     return x, y, theta
@@ -182,8 +185,7 @@ class World:
         else:  # not contiguous: a fancy-index write on every call
             self._ctrl = None
         self._inv_r = 1.0 / self.geometry.wheel_radius
-        self._is_obstacle = np.zeros(m.ngeom, dtype=bool)
-        self._is_obstacle[self.obstacle_geoms] = True
+        self._obstacle_set = frozenset(self.obstacle_geoms.tolist())
         self._cos_tilt = math.cos(MAX_TILT)
         self._set_contact_screen()
 
@@ -254,6 +256,15 @@ class World:
         vx, vy, _, wx, wy, wz = self._root_qvel.tolist()
         return np.array((vx, vy, yaw_rate(self.root_qpos[3:7].tolist(), (wx, wy, wz))))
 
+    def pose_and_rate(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`pose` and :meth:`pose_rate` of the same instant, read in one go (the physics loop's)."""
+        x, y, _, w, qx, qy, qz = self.root_qpos.tolist()
+        vx, vy, _, wx, wy, wz = self._root_qvel.tolist()
+        yaw = yaw_of((w, qx, qy, qz))
+        self._theta += wrap_angle(yaw - self._last_yaw)
+        self._last_yaw = yaw
+        return np.array((x, y, self._theta)), np.array((vx, vy, yaw_rate((w, qx, qy, qz), (wx, wy, wz))))
+
     def wheel_rates(self) -> np.ndarray:
         """The wheels' measured angular rates ω_i [rad/s] (a new array)."""
         return self._qvel[self._wheel_dofs]
@@ -283,15 +294,17 @@ class World:
         """Contacts of the last step involving an obstacle geom: whether any, and the deepest penetration [m]."""
         ncon = self.data.ncon
         if ncon == 0 or not self._contact_screen:
-            return ObstacleContact(False, 0.0)
-        x, y = self.root_qpos[0], self.root_qpos[1]
+            return _NO_CONTACT
+        x, y = self.root_qpos[:2].tolist()
         if all(math.hypot(x - cx, y - cy) > far for cx, cy, far in self._contact_screen):
-            return ObstacleContact(False, 0.0)  # every obstacle out of the platform's reach: skip the contact list
+            return _NO_CONTACT  # every obstacle out of the platform's reach: skip the contact list
         contacts = self.data.contact
-        hit = self._is_obstacle[contacts.geom[:ncon]].any(axis=1)
-        if not hit.any():
-            return ObstacleContact(False, 0.0)
-        return ObstacleContact(True, max(0.0, -float(np.min(contacts.dist[:ncon][hit]))))
+        obstacle = self._obstacle_set  # a few contacts: Python beats numpy's small-array calls here
+        hit = [i for i, (g1, g2) in enumerate(contacts.geom[:ncon].tolist()) if g1 in obstacle or g2 in obstacle]
+        if not hit:
+            return _NO_CONTACT
+        dist = contacts.dist[:ncon].tolist()
+        return ObstacleContact(True, max(0.0, -min(dist[i] for i in hit)))
 
     def diverged(self, q: np.ndarray) -> str | None:
         """Why the physics must stop now, or None: a non-finite pose ``q`` (the last :meth:`pose`), a MuJoCo

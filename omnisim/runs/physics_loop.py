@@ -98,7 +98,7 @@ def run_physics(
             if progress is not None and (k - 1) % report_every == 0:
                 progress((k - 1) / last)
         # measure: pose (heading unwrapped), wheel rates, contacts, divergence, pose rate
-        q = world.pose()
+        q, qdot = world.pose_and_rate()
         rows.q[k] = q
         wheel_log[k] = world.wheel_rates()
         contact = world.obstacle_contact()
@@ -108,7 +108,6 @@ def run_physics(
         why = None
         if not (math.isfinite(q[0]) and math.isfinite(q[1]) and math.isfinite(q[2])) or k % 10 == 0 or k == last:
             why = world.diverged(q)  # NaN at once (no auto-reset), warnings and tilt every 0.1 s at 100 Hz
-        qdot = world.pose_rate()
         rows.qdot[k] = qdot
         # decide: the controller on the measured pose (latency, rate and noise of the sensor), or the reference
         # loop's command
