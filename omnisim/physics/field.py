@@ -67,8 +67,9 @@ class MujocoObstacleField:
         self._inf = np.full(n, math.inf)
         self._nan2 = np.full((n, 2), math.nan)
         # every constraint beyond reach: one read-only value, returned as it is (most instants of a run)
-        self._nothing = Constraints(*(_frozen(a) for a in (self._inf.copy(), np.zeros((n, 3)), self._nan2.copy(),
-                                                             self._nan2.copy())))
+        self._nothing = Constraints(
+            *(_frozen(a) for a in (self._inf.copy(), np.zeros((n, 3)), self._nan2.copy(), self._nan2.copy()))
+        )
         # per obstacle, the centre distance beyond which no side can be within reach: radius + the outline's
         # circumradius + the side radius + reach [m]
         geometry = world.geometry
