@@ -64,15 +64,17 @@ def measure(runs: int = 5, scenario: Path = SCENARIO) -> dict[str, Any]:
         cpu_rec: list[float] = []
         cpu_plain: list[float] = []
         load_before = os.getloadavg()[0]
+        size = None
         for _ in range(runs):
             wall, cpu = time_command(record)
             recorded.append(wall)
             cpu_rec.append(cpu)
+            rrd = out / "paper-4-cluttered" / "recording.rrd"  # before the next run clears it (a stale result)
+            size = rrd.stat().st_size if scenario == SCENARIO else None
             wall, cpu = time_command(no_record)
             plain.append(wall)
             cpu_plain.append(cpu)
         load_after = os.getloadavg()[0]
-        size = (out / "paper-4-cluttered" / "recording.rrd").stat().st_size if scenario == SCENARIO else None
     finally:
         shutil.rmtree(out, ignore_errors=True)
     ratios = [a / b for a, b in zip(recorded, plain, strict=True)]
