@@ -15,6 +15,9 @@ a machine whose speed drifts (this one is shared) moves both sides of a ratio al
 | suite | ``omnisim run scenarios/paper/*.yaml``, both modes, recordings on | — | wall time [s] |
 | env | ``OmniNav-v0`` steps/s × frame_skip | bare ``mj_step`` of the env's model | A / B |
 | batch | every shipped scenario with ``omnisim run -j 2`` | the same with ``-j 1`` | throughput B / A |
+| kinematic | ``OmniNavKinematic-v0`` at N = 256, env steps/s | ``OmniNav-v0`` env steps/s | A / B |
+| optimal | ``omnisim optimal`` of each paper simulation, whole process (extra ``optimal``) | — | wall [s], T* [s] |
+| campaign (``--campaign``) | ``omnisim sweep -j 1``, 200 cases of paper 4 (1 s) | ``omnisim run -j 1``, same | B / A |
 | soak (``--soak``) | one hour of simulated time in one physics run | — | RSS at 1 and 60 simulated minutes [MB] |
 """
 
@@ -162,6 +165,41 @@ def env_ratio(runs: int) -> dict[str, float] | None:
     return bench_env.measure(runs=runs)
 
 
+def kinematic_ratio(runs: int) -> dict[str, float] | None:
+    """OmniNavKinematic-v0 at N = 256 against OmniNav-v0 (``bench_kinematic_env.py``); None without gymnasium."""
+    try:
+        from bench_kinematic_env import measure
+    except ImportError:
+        return None
+    return measure(num_envs=256, steps=200, runs=runs)
+
+
+def optimal_times(runs: int) -> list[dict[str, Any]] | None:
+    """``omnisim optimal`` per paper simulation (``bench_optimal.py``); None without the ``optimal`` extra."""
+    try:
+        import casadi  # noqa: F401
+    except ImportError:
+        print("bench: optimal skipped (no casadi: pip install 'omnisim[optimal]')", file=sys.stderr)
+        return None
+    from bench_optimal import bench
+
+    return bench(sorted(PAPER.glob("*.yaml")), max(1, runs // 2))
+
+
+def campaign_throughput(cases: int = 200) -> dict[str, Any]:
+    """``omnisim sweep -j 1`` against sequential ``omnisim run -j 1`` of the same cases (``bench_campaign.py``)."""
+    import bench_campaign
+
+    with tempfile.TemporaryDirectory(prefix="omnisim-bench-campaign-") as tmp:
+        folder = Path(tmp)
+        campaign = bench_campaign.campaign_file(folder, cases, 1.0)
+        files = bench_campaign.export_scenarios(campaign, folder / "scenarios")
+        cmd = [sys.executable, "-m", "omnisim", "run", *map(str, files), "--no-record", "-j", "1"]
+        seq = bench_campaign.timed([*cmd, "--out", str(folder / "seq")])
+        sweep = bench_campaign.timed(bench_campaign.sweep(campaign, folder / "sweep", 1))
+    return {"cases": cases, "sequential_s": seq, "sweep_s": sweep, "per_worker": seq / sweep}
+
+
 def _rss_mb() -> float:
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 1e6
@@ -226,6 +264,24 @@ def table(results: dict[str, Any]) -> str:
             f"| batch of {bt['scenarios']} scenarios, `-j 2` / `-j 1` throughput | {bt['throughput']:.2f}× "
             f"({bt['j1_s']:.1f} s → {bt['j2_s']:.1f} s) |"
         )
+    kin = results.get("kinematic")
+    if kin:
+        rows.append(
+            f"| `OmniNavKinematic-v0` at N = {kin['num_envs']} / `OmniNav-v0`, env steps/s "
+            f"| {kin['ratio_vector_to_physics']:.0f}× ({kin['kinematic_vector_env_steps_per_s']:,.0f} / "
+            f"{kin['physics_env_steps_per_s']:,.0f}) |"
+        )
+    for row in results.get("optimal") or []:
+        rows.append(
+            f"| `omnisim optimal`, {row['scenario']} (T* = {row['time']:.3f} s) | {row['process_wall_s']:.2f} s "
+            f"(solve {row['solve_wall_s']:.2f} s) |"
+        )
+    cp = results.get("campaign")
+    if cp:
+        rows.append(
+            f"| `omnisim sweep -j 1` / sequential `omnisim run`, {cp['cases']} cases, cases/s per worker "
+            f"| {cp['per_worker']:.2f} ({cp['sequential_s']:.1f} s → {cp['sweep_s']:.1f} s) |"
+        )
     sk = results.get("soak")
     if sk:
         rows.append(
@@ -241,6 +297,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=5, help="repetitions per figure (median)")
     parser.add_argument("--quick", action="store_true", help="fewer steps and runs, for a smoke test")
     parser.add_argument("--soak", action="store_true", help="also the one-hour soak run")
+    parser.add_argument("--campaign", action="store_true", help="also the campaign throughput (200 cases)")
     parser.add_argument("--json", type=Path, default=ROOT / "bench.json", help="where to write the results")
     args = parser.parse_args(argv)
     runs = 2 if args.quick else args.runs
@@ -256,7 +313,11 @@ def main(argv: list[str] | None = None) -> int:
         ("suite", lambda: paper_suite(runs, out)),
         ("env", lambda: env_ratio(runs)),
         ("batch", lambda: batch_scaling(max(1, runs // 2) if not args.quick else 1, out)),
+        ("kinematic", lambda: kinematic_ratio(runs)),
+        ("optimal", lambda: optimal_times(runs)),
     ]
+    if args.campaign:
+        sections.append(("campaign", lambda: campaign_throughput(40 if args.quick else 200)))
     if args.soak:
         sections.append(("soak", lambda: soak(600.0 if args.quick else 3600.0)))
     for name, fn in sections:

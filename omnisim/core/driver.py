@@ -19,7 +19,7 @@ import numpy as np
 
 from omnisim.core.control import ControlOutput, LyapunovController
 from omnisim.core.controller import ControlInput, ControllerFailure, check_command, read_diagnostics, readonly
-from omnisim.core.laws import GlobalLocalLaw, LyapunovLaw
+from omnisim.core.laws import PoseLaw
 from omnisim.core.obstacles import Circle, Constraints
 
 #: The prefix of the trace's diagnostics columns (``extra``).
@@ -59,7 +59,7 @@ class ControllerDriver:
         self.obstacles = tuple(obstacles)
         self.yardstick = yardstick
         # the built-in velocity laws: bounded and finite by construction, with their own law columns
-        self._own = isinstance(controller, (LyapunovLaw, GlobalLocalLaw))
+        self._own = isinstance(controller, PoseLaw)
         self._plans = hasattr(controller, "path") or hasattr(controller, "subgoal")  # global-local, or a user's
         self.clipped = 0
         self.paths: list[dict[str, Any]] = []

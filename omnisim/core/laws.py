@@ -1,5 +1,6 @@
 """The paper's laws as controllers of the testbed's interface (:mod:`omnisim.core.controller`).
 
+- :class:`PoseLaw`: what the next two share, a law of (q, t, constraints) called through the interface;
 - :class:`LyapunovLaw`: laws (7)/(8), (10), (11) (:class:`~omnisim.core.control.LyapunovController`);
 - :class:`GlobalLocalLaw`: law (11) between the sub-goals of a planned path
   (:class:`~omnisim.core.global_local.GlobalLocalController`), with its path and active sub-goal exposed;
@@ -35,7 +36,27 @@ from omnisim.core.vehicle import VehicleGeometry
 PATH_POINTS_PER_M = 10.0
 
 
-class LyapunovLaw:
+class PoseLaw:
+    """A law that is a function of (q, t, constraints) (``law``), as a controller of the interface.
+
+    Its twin is the continuous closed loop of ``law``; its commands are bounded and finite by construction.
+
+    Attributes:
+        law: a callable (q, t, constraints) → :class:`~omnisim.core.control.ControlOutput`.
+        output: the law's output at the last call (None before).
+    """
+
+    law: Any
+    output: ControlOutput | None
+
+    def __call__(self, obs: ControlInput) -> np.ndarray:
+        """The rim speeds [m/s] of the law at ``obs.q``, ``obs.t`` and ``obs.constraints``."""
+        out = self.law(obs.q, obs.t, obs.constraints)
+        self.output = out
+        return out.u
+
+
+class LyapunovLaw(PoseLaw):
     """Laws (7)/(8), (10) and (11) through the interface: ``u = -ν u_max f(Jᵀ(λe + ∂U/∂q))`` at the measured pose.
 
     Args:
@@ -58,16 +79,10 @@ class LyapunovLaw:
         soft_start: SoftStart | None = None,
     ) -> None:
         self.law = LyapunovController(geometry, goal, u_max, gains, penalty=penalty, soft_start=soft_start)
-        self.output: ControlOutput | None = None
-
-    def __call__(self, obs: ControlInput) -> np.ndarray:
-        """The rim speeds [m/s] of the law at ``obs.q``, ``obs.t`` and ``obs.constraints``."""
-        out = self.law(obs.q, obs.t, obs.constraints)
-        self.output = out
-        return out.u
+        self.output = None
 
 
-class GlobalLocalLaw:
+class GlobalLocalLaw(PoseLaw):
     """Law (11) between the sub-goals of a path planned around ``obstacles`` (the global-local law).
 
     Args:
@@ -97,14 +112,8 @@ class GlobalLocalLaw:
     ) -> None:
         base = LyapunovController(geometry, goal, u_max, gains, penalty=penalty, soft_start=soft_start)
         self.law = GlobalLocalController(base, obstacles, GlobalLocalParams(**params))
-        self.output: ControlOutput | None = None
+        self.output = None
         self._drawn: tuple[int, np.ndarray] | None = None
-
-    def __call__(self, obs: ControlInput) -> np.ndarray:
-        """The rim speeds [m/s] of law (11) to the active sub-goal."""
-        out = self.law(obs.q, obs.t, obs.constraints)
-        self.output = out
-        return out.u
 
     @property
     def path(self) -> np.ndarray | None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from omnisim.core.control import LyapunovController, Penalty, SoftStart
-from omnisim.core.laws import AccelerationLaw, GlobalLocalLaw, LyapunovLaw
+from omnisim.core.laws import AccelerationLaw, GlobalLocalLaw, LyapunovLaw, PoseLaw
 from omnisim.core.obstacles import CircleField
 from omnisim.core.vehicle import VehicleGeometry
 from omnisim.errors import ScenarioError
@@ -95,7 +95,7 @@ def continuous_law(ctrl: Any) -> Any:
     """The function of (q, t, constraints) whose continuous closed loop is the twin of a built-in velocity law
     (:class:`~omnisim.core.control.LyapunovController`, :class:`~omnisim.core.global_local.GlobalLocalController`),
     or None: the twin of any other controller is the sampled-and-held one."""
-    return ctrl.law if isinstance(ctrl, (LyapunovLaw, GlobalLocalLaw)) else None
+    return ctrl.law if isinstance(ctrl, PoseLaw) else None
 
 
 def twin_field(scenario: Scenario, held: bool = False) -> CircleField | None:
