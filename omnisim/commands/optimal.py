@@ -15,14 +15,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 from pathlib import Path
 from typing import Any
 
 from omnisim.commands.printing import emit_json, say, text_wanted
 from omnisim.errors import ParameterError, ScenarioError
-
-OPTIMAL_FILE = "optimal.json"
+from omnisim.runs.output import OPTIMAL_FILE
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,45 +38,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _twin_start(scenario: Any, problem: Any) -> tuple[Any, float | None]:
-    """The twin's path up to its time to the goal as a warm start, and that time [s] (None: never reached)."""
-    from omnisim.core.metrics import Tolerance, time_to_goal
-    from omnisim.core.optimal import from_trace
-    from omnisim.runs.runner import run_twin
-
-    trace = run_twin(scenario)
-    tol = scenario.spec.tolerance
-    reached = time_to_goal(trace, Tolerance(tol.position, tol.heading))
-    return from_trace(trace, problem, reached), reached
-
-
 def solve_scenario(scenario: Any, tolerance: float, twin: bool = True, model: str = "rigid") -> dict[str, Any]:
-    """T* of one loaded scenario: the JSON object of ``--json`` plus the plan's columns under ``trajectory``."""
-    from omnisim.core.optimal import OptimalProblem, time_optimal
-    from omnisim.core.optimal.bounds import time_bounds
+    """T* of one loaded scenario: the JSON object of ``--json`` plus the plan's columns under ``trajectory``
+    (:func:`omnisim.runs.optimal_plan.solve_scenario`, which ``omnisim run --optimal`` calls too)."""
+    from omnisim.runs.optimal_plan import solve_scenario as solve
 
-    started = time.perf_counter()
-    sc, u_max = scenario, scenario.spec.controller.u_max
-    problem = OptimalProblem.of(sc.geometry, sc.start, sc.goal, u_max, sc.obstacles, model=model)
-    starts, twin_time = [], None
-    if twin:
-        warm, twin_time = _twin_start(scenario, problem)
-        starts.append(warm)
-    result = time_optimal(problem, starts, tolerance=tolerance)
-    lower, upper = time_bounds(problem)
-    doc = {"scenario": scenario.name, "model": model, **result.to_dict(), "lower_bound": lower}
-    if not problem.obstacles:
-        doc["upper_bound"] = upper
-    doc["twin_time_to_goal"] = twin_time
-    doc["twin_ratio"] = twin_time / result.time if twin_time is not None and result.success else None
-    doc["wall_time"] = round(time.perf_counter() - started, 3)
-    doc["trajectory"] = {
-        "t": result.t.tolist(),
-        "q": result.q.tolist(),
-        "u": result.u.tolist(),
-        "twist": result.twist.tolist(),
-    }
-    return doc
+    return solve(scenario, tolerance, twin=twin, model=model)
 
 
 def _kinds(doc: dict[str, Any]) -> str:
@@ -112,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     from omnisim.atomic import atomic_write_json
     from omnisim.core.optimal import casadi_module
     from omnisim.runs.loading import load_scenario
+    from omnisim.runs.optimal_plan import plan_file, problem_of
 
     if not (math.isfinite(args.tolerance) and 0 < args.tolerance < 1):
         raise ParameterError(f"--tolerance must be a fraction in (0, 1), got {args.tolerance!r}")
@@ -122,15 +88,16 @@ def run(args: argparse.Namespace) -> int:
         if sc.name in names:
             raise ScenarioError(f"{path}: key 'name': run name {sc.name!r} is also the name of {names[sc.name]}")
         names[sc.name] = path
+        problem_of(sc)  # a task with nothing to solve is bad input too, found before anything is written
         scenarios.append(sc)
     docs, ok = [], True
     if text_wanted(args):
         print(HEADER)
     for sc in scenarios:
         doc = solve_scenario(sc, args.tolerance, twin=not args.no_twin, model=args.model)
-        trajectory = doc.pop("trajectory")
         path = args.out / sc.name / OPTIMAL_FILE
-        atomic_write_json(path, {"schema": 1, **doc, **trajectory})
+        atomic_write_json(path, plan_file(doc))
+        del doc["trajectory"]
         doc["file"] = str(path)
         ok &= bool(doc["success"])
         docs.append(doc)

@@ -15,6 +15,9 @@ from omnisim.atomic import json_text
 
 METRICS_FILE = "metrics.json"
 RECORDING_FILE = "recording.rrd"
+#: The time-optimal plan (``omnisim optimal``, ``omnisim run --optimal``); not one of a run's own files: an
+#: ``omnisim optimal`` beside an ``omnisim run`` without ``--optimal`` keeps it.
+OPTIMAL_FILE = "optimal.json"
 RUN_FILES = (METRICS_FILE, RECORDING_FILE)
 
 
