@@ -1,7 +1,9 @@
 """One run of a scenario: the kinematic twin and the physics loop, each into a Trace; then the metrics.
 
-The twin runs first when the physics loop tracks it (``controller.loop: reference``). Nothing here writes files:
-see :mod:`omnisim.runs.output`.
+The twin runs first when the physics loop tracks it (``controller.loop: reference``); with
+``controller.reference: optimal`` the loop tracks the time-optimal plan instead (:mod:`omnisim.runs.optimal_plan`),
+solved before the physics runs, and the twin runs as in the direct loop. Nothing here writes files: see
+:mod:`omnisim.runs.output`.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from omnisim.core.twin import simulate_twin
 from omnisim.errors import SimulationError
 from omnisim.physics.visual import PlatformVisual, platform_visual
 from omnisim.runs import build
+from omnisim.runs.optimal_plan import OptimalPlans, plan_reference, solve_plans
 from omnisim.runs.physics_loop import Progress, run_physics
 from omnisim.runs.scenario import Scenario
 from omnisim.runs.verdict import build_metrics
@@ -35,6 +38,10 @@ class RunResult:
         platform: the platform's look for the recording (numpy only), from the world the physics ran in, else from
             the vehicle's model.
         model: the compiled MuJoCo model of the physics run (platform and obstacles), None if it did not run.
+        optimal: the time-optimal plans of the run (T* and, with ``reference: optimal``, the plan tracked), None
+            when none was asked for.
+        reference: the time-optimal plan as the physics loop tracked it (sampled at the control instants), None
+            unless it tracked one.
     """
 
     scenario: Scenario
@@ -44,6 +51,8 @@ class RunResult:
     metrics: dict[str, object]
     platform: PlatformVisual | None = None
     model: Any = None
+    optimal: OptimalPlans | None = None
+    reference: Trace | None = None
 
 
 def run_twin(scenario: Scenario, u_scale: float = 1.0) -> Trace:
@@ -99,23 +108,51 @@ def run_twin(scenario: Scenario, u_scale: float = 1.0) -> Trace:
     return trace
 
 
-def run_scenario(scenario: Scenario, mode: str | None = None, progress: Progress | None = None) -> RunResult:
-    """Run a scenario in its mode (or ``mode``), and compute its metrics."""
+def run_scenario(
+    scenario: Scenario,
+    mode: str | None = None,
+    progress: Progress | None = None,
+    optimal: OptimalPlans | bool = False,
+) -> RunResult:
+    """Run a scenario in its mode (or ``mode``), and compute its metrics.
+
+    ``optimal``: the scenario's time-optimal plans if solved already, True to solve T* here (``omnisim run
+    --optimal``: the ``optimal`` block of the metrics), False for only what the scenario needs (with
+    ``reference: optimal``: T* and the plan it tracks).
+    """
     started = time.perf_counter()
     mode = mode or scenario.spec.simulation.mode
     ctl = scenario.spec.controller
     reference_loop = ctl.loop == "reference"
-    kinematic = physics = platform = model = None
-    if mode in ("kinematic", "both") or (mode == "physics" and reference_loop):
-        kinematic = run_twin(scenario, u_scale=(1.0 - ctl.headroom) if reference_loop else 1.0)
-    if mode in ("physics", "both"):
-        physics, world = run_physics(scenario, reference=kinematic if reference_loop else None, progress=progress)
+    optimal_reference = reference_loop and ctl.reference == "optimal"
+    twin_reference = reference_loop and not optimal_reference
+    runs_physics = mode in ("physics", "both")
+    kinematic = physics = platform = model = reference = plans = None
+    if mode in ("kinematic", "both") or (mode == "physics" and twin_reference):
+        kinematic = run_twin(scenario, u_scale=(1.0 - ctl.headroom) if twin_reference else 1.0)
+    if optimal is not False or optimal_reference:
+        known = optimal if isinstance(optimal, OptimalPlans) else None
+        twin = None if twin_reference else kinematic  # the twin at the full bound: T*'s first warm start
+        plans = solve_plans(scenario, optimal_reference and runs_physics, twin_trace=twin, known=known)
+    if runs_physics:
+        if optimal_reference:
+            reference = plan_reference(plans.reference, scenario)  # type: ignore[union-attr, arg-type]
+        tracked = reference if optimal_reference else kinematic if twin_reference else None
+        physics, world = run_physics(scenario, reference=tracked, progress=progress)
         platform = platform_visual(world.model)
         model = world.model
     if mode == "physics":
         kinematic = None
-    metrics = build_metrics(scenario, physics, kinematic)
+    metrics = build_metrics(scenario, physics, kinematic, reference=reference, optimal=plans)
     metrics["wall_time"] = round(time.perf_counter() - started, 3)
     return RunResult(
-        scenario, mode, physics, kinematic, metrics, platform or platform_visual(scenario.platform.model), model
+        scenario,
+        mode,
+        physics,
+        kinematic,
+        metrics,
+        platform or platform_visual(scenario.platform.model),
+        model,
+        plans,
+        reference,
     )

@@ -13,7 +13,9 @@ instants and :data:`MAX_PHYSICS_STEPS` physics steps.
 
 Optional blocks beyond the first schema-1 contract (each with a default, so every schema-1 file stays valid):
 ``controller.law`` and ``controller.params`` (the controller: a built-in law or a user's class, see
-:mod:`omnisim.runs.controllers`), ``controller.gains2`` (the acceleration law), ``controller.feedback_gains``,
+:mod:`omnisim.runs.controllers`), ``controller.gains2`` (the acceleration law), ``controller.reference`` (what the
+reference loop tracks: the twin, or the time-optimal plan, which needs ``loop: reference`` and the extra
+``optimal``), ``controller.feedback_gains``,
 ``feedback_damping`` and ``braking`` (reference loop), ``simulation.twin_field`` / ``samples_per_side`` (the twin's
 obstacle distances), ``noise`` (sensor noise on the measured pose), ``physics`` (integrator, friction, actuator
 limits, payload), ``sensing`` (latency and rate of the measured pose), ``calibration`` (the geometry the controller
@@ -22,6 +24,7 @@ believes), ``seed``.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import re
 from typing import Annotated, Any, Literal
@@ -162,6 +165,11 @@ class ControllerSpec(_Block):
     rate: PositiveNumber = Field(100.0, description="control rate of the physics loop [Hz]")
     loop: Literal["direct", "reference"] = Field(
         "direct", description="direct: the law acts on the measured pose; reference: track the twin's trajectory"
+    )
+    reference: Literal["twin", "optimal"] = Field(
+        "twin",
+        description="reference loop: what it tracks, the twin's trajectory or the time-optimal plan (extra optimal), "
+        "each planned with (1 - headroom)·u_max",
     )
     headroom: Annotated[float, Strict(), Field(ge=0, lt=1)] = Field(
         0.1, description="reference loop: the twin plans with (1 - headroom)·u_max, the feedback has the rest [-]"
@@ -312,11 +320,26 @@ class ScenarioSpec(_Block):
         return v
 
 
+def _check_optimal_reference(loop: str, where: str) -> None:
+    """``controller.reference: optimal`` is tracked by the reference loop only, and needs the solver's extra."""
+    if loop != "reference":
+        raise ScenarioError(
+            f"{where}: key 'controller.reference': 'optimal' is tracked only by the reference loop, but "
+            f"controller.loop is {loop!r} (set controller.loop: reference)"
+        )
+    if importlib.util.find_spec("casadi") is None:
+        raise ScenarioError(
+            f"{where}: key 'controller.reference': 'optimal' needs the time-optimal solver, and casadi is not "
+            "installed (pip install 'omnisim[optimal]')"
+        )
+
+
 def parse_spec(data: Any, where: str) -> ScenarioSpec:
     """Validate a document (a mapping, the ``schema`` key removed) into a :class:`ScenarioSpec`.
 
     ``where`` names the document in messages (its file). Besides the schema, the control period must be a whole
-    number of physics steps (1 / (rate · timestep)), and ``controller.params`` is only for a law that takes them.
+    number of physics steps (1 / (rate · timestep)), ``controller.params`` is only for a law that takes them, and
+    ``controller.reference: optimal`` needs ``controller.loop: reference`` and casadi (the extra ``optimal``).
 
     Raises:
         ScenarioError: in one line naming ``where`` and, for every problem found, the key and the value.
@@ -331,6 +354,8 @@ def parse_spec(data: Any, where: str) -> ScenarioSpec:
             f"{where}: key 'controller.params': law {ctl.law} takes no params (its parameters are the keys gains, "
             f"gains2, penalty, soft_start), got {short_repr(ctl.params)}"
         )
+    if ctl.reference == "optimal":
+        _check_optimal_reference(ctl.loop, where)
     rate, sim = spec.controller.rate, spec.simulation
     steps = 1.0 / (rate * sim.timestep)
     if round(steps) < 1 or abs(steps - round(steps)) > 1e-6 * steps:

@@ -4,11 +4,22 @@ from __future__ import annotations
 
 from omnisim.core.metrics import Tolerance, run_metrics, tracking_metrics
 from omnisim.core.trace import Trace
+from omnisim.runs.optimal_plan import OptimalPlans, optimal_block
 from omnisim.runs.scenario import Scenario
 
 
-def build_metrics(scenario: Scenario, physics: Trace | None, kinematic: Trace | None) -> dict[str, object]:
-    """The metrics.json document (schema 1) of a run, ``wall_time`` left for the caller."""
+def build_metrics(
+    scenario: Scenario,
+    physics: Trace | None,
+    kinematic: Trace | None,
+    reference: Trace | None = None,
+    optimal: OptimalPlans | None = None,
+) -> dict[str, object]:
+    """The metrics.json document (schema 1) of a run, ``wall_time`` left for the caller.
+
+    ``reference``: the time-optimal plan the physics loop tracked (its ``tracking`` block is measured against it,
+    not against the twin); ``optimal``: the scenario's time-optimal plans (the ``optimal`` block).
+    """
     spec = scenario.spec
     tol = Tolerance(spec.tolerance.position, spec.tolerance.heading)
     traces = {"physics": physics, "kinematic": kinematic}
@@ -29,12 +40,19 @@ def build_metrics(scenario: Scenario, physics: Trace | None, kinematic: Trace | 
         "expectations": expectations,
         "physics": blocks["physics"],
         "kinematic": blocks["kinematic"],
-        "tracking": tracking_metrics(physics, kinematic) if physics is not None and kinematic is not None else None,
+        "tracking": None,
         "vehicle": scenario.vehicle,
         "loop": spec.controller.loop,
         "penalty_c": scenario.penalty_c,
         "controller": spec.controller.law,
     }
+    against = reference if reference is not None else kinematic
+    if physics is not None and against is not None:
+        doc["tracking"] = tracking_metrics(physics, against)
+    if spec.controller.loop == "reference":
+        doc["reference"] = spec.controller.reference
+    if optimal is not None:
+        doc["optimal"] = optimal_block(optimal, {"physics": blocks["physics"], "kinematic": blocks["kinematic"]})
     if errors:
         doc["error"] = "; ".join(errors)
     return doc
