@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from omnisim.commands import run_optimal
 from omnisim.commands.controller_flag import Choice, controller_choices, with_controller
 from omnisim.commands.printing import emit_json, say, text_wanted
 from omnisim.errors import OmnisimError, ScenarioError
@@ -55,6 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "path/to/file.py:ClassName, package.module:ClassName, or sb3:PATH.zip",
     )
     parser.add_argument("--no-record", action="store_true", help="write metrics.json only, no recording.rrd")
+    run_optimal.add_argument(parser)
     parser.add_argument(
         "-j",
         "--jobs",
@@ -68,7 +70,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 @dataclass(frozen=True)
 class Job:
     """One run to do: which file, how, and where to write (``out/name[/folder]``; ``name`` is the validated run
-    name); ``document``: the file as read and validated (the file is not read again), None to read it."""
+    name); ``document``: the file as read and validated (the file is not read again), None to read it;
+    ``optimal``: the scenario's time-optimal plans (:mod:`omnisim.commands.run_optimal`), or why they failed."""
 
     path: Path
     mode: str | None
@@ -79,6 +82,7 @@ class Job:
     controller: Choice | None = None
     folder: str | None = None
     name: str = ""
+    optimal: Any = None
 
 
 @dataclass(frozen=True)
@@ -111,6 +115,7 @@ def summary_row(metrics: dict[str, Any], mode: str, controller: str | None = Non
         "max_abs_u": max(b["max_abs_u"] for b in blocks) if blocks else None,
         "tracking": track["max_position_error"] if track else None,
         "wall_time": metrics.get("wall_time"),
+        **run_optimal.row_columns(metrics),
     }
 
 
@@ -119,11 +124,10 @@ HEADER = f"{'scenario':<30} {'mode':<9} {'result':<6} {'t_goal phys/twin [s]':>2
 )
 
 
-def header(with_controller: bool = False) -> str:
-    """The table's header (a controller column after the scenario's with several controllers)."""
-    if not with_controller:
-        return HEADER
-    return f"{'scenario':<30} {'controller':<16} " + HEADER[31:]
+def header(with_controller: bool = False, optimal: bool = False) -> str:
+    """The table's header (a controller column after the scenario's with several controllers; T* columns last)."""
+    text = HEADER + (run_optimal.HEADER if optimal else "")
+    return text if not with_controller else f"{'scenario':<30} {'controller':<16} " + text[31:]
 
 
 def format_row(row: dict[str, Any]) -> str:
@@ -135,6 +139,7 @@ def format_row(row: dict[str, Any]) -> str:
     return (
         f"{name} {row['mode']:<9} {row['result']:<6} {t_goal:>21} {clear:>9} "
         f"{_fmt(row['max_abs_u'], '.3f'):>12} {_fmt(row['tracking'], '.3f'):>9} {_fmt(row['wall_time'], '.2f'):>8}"
+        + run_optimal.format_columns(row)
     )
 
 
@@ -168,7 +173,7 @@ def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
     if job.loop is not None:
         scenario = scenario.override(controller={"loop": job.loop})
     started = time.perf_counter()
-    result = run_scenario(scenario, job.mode, progress=progress)
+    result = run_scenario(scenario, job.mode, progress=progress, optimal=job.optimal or False)
     folder = folder or _job_folder(job, scenario.name)
     if job.record:
         from omnisim.recording.writer import write_recording
@@ -183,6 +188,8 @@ def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
 
 def _execute_quietly(job: Job, progress: Any = None) -> Outcome:
     """A run whose unexpected failure becomes a failed outcome, so that one run never stops the batch."""
+    if isinstance(job.optimal, str):  # its scenario's time-optimal solve failed
+        return _failed(job, job.optimal)
     try:
         return execute(job, progress)
     except KeyboardInterrupt:
@@ -197,9 +204,12 @@ def _failed(job: Job, error: str) -> Outcome:
     return Outcome(name if job.folder is None else f"{name} {job.folder}", False, {}, error=f"{job.path}: {error}")
 
 
-def validate_all(paths: Sequence[Path], choices: Sequence[Choice | None] = (None,)) -> tuple[list[str], list[Any]]:
-    """Read and validate every file first, each once, with every controller (bad input: exit 2 before anything
-    runs); the run names must be unique. Returns the run names and the documents as read, in order, for the runs."""
+def validate_all(
+    paths: Sequence[Path], choices: Sequence[Choice | None] = (None,), loop: str | None = None
+) -> tuple[list[str], list[Any]]:
+    """Read and validate every file first, each once, with every controller and the ``--loop`` (bad input: exit 2
+    before anything runs); the run names must be unique. Returns the run names and the documents as read, in
+    order, for the runs."""
     from omnisim.runs.loading import read_document, scenario_from_mapping
 
     names: dict[str, Path] = {}
@@ -209,6 +219,11 @@ def validate_all(paths: Sequence[Path], choices: Sequence[Choice | None] = (None
         sc = scenario_from_mapping(doc, path)
         for choice in choices:
             with_controller(sc, choice)
+        if loop is not None:
+            try:
+                sc.override(controller={"loop": loop})
+            except ScenarioError as exc:
+                raise ScenarioError(f"--loop {loop}: {exc}") from None
         if sc.name in names:
             raise ScenarioError(f"{sc.where}: key 'name': run name {sc.name!r} is also the name of {names[sc.name]}")
         names[sc.name] = path
@@ -264,18 +279,20 @@ def run(args: argparse.Namespace) -> int:
         raise ScenarioError(f"--jobs: must be 1 to {JOBS_PER_CORE * cores} ({JOBS_PER_CORE} per core), got {args.jobs}")
     record = not args.no_record
     check_outputs(args.out, record=record)  # at once, before the models are loaded
+    run_optimal.check_solver(args)
     paths = resolve_scenarios(args.scenarios)
     choices = controller_choices(args.controller)
-    names, documents = validate_all(paths, choices)
+    names, documents = validate_all(paths, choices, args.loop)
     check_outputs(args.out, names)
+    plans = run_optimal.prepare(args, paths, documents, names)  # one T* per scenario, before any run
     several = len(choices) > 1
     jobs = [
-        Job(p, args.mode, args.out, record, args.loop, d, c, c.label if several and c else None, name)
+        Job(p, args.mode, args.out, record, args.loop, d, c, c.label if several and c else None, name, plans.get(name))
         for p, d, name in zip(paths, documents, names, strict=True)
         for c in choices
     ]
     show = text_wanted(args)
-    say(args, header(several))
+    say(args, header(several, bool(plans)))
     outcomes = _run_parallel(jobs, args.jobs, show) if args.jobs > 1 and len(jobs) > 1 else _run_serial(jobs, show)
     failed = [o for o in outcomes if not o.passed]
     emit_json(args, summary_document(outcomes, names, args.out))
