@@ -36,8 +36,8 @@ def _plot_ranges(data: RecordingData) -> dict[str, tuple[float, float]]:
         "plots/n_active": value_range(*(t.n_active for t in traces), [0.0, 1.0]),
         "plots/clearance": value_range(*(t.clearance for t in traces), include_zero=True),
     }
-    if data.physics is not None and data.twin is not None:
-        ranges["plots/tracking"] = value_range(tracking_errors(data.physics, data.twin), include_zero=True)
+    if data.physics is not None and data.tracked is not None:
+        ranges["plots/tracking"] = value_range(tracking_errors(data.physics, data.tracked), include_zero=True)
     if data.physics is not None and "velocity_error" in data.physics.extra:
         ranges["plots/velocity_error"] = value_range(data.physics.extra["velocity_error"], include_zero=True)
     diag = [t.extra[k] for t in traces for k in t.extra if k.startswith("diag.")]
@@ -72,8 +72,9 @@ def blueprint(data: RecordingData) -> Any:
 
     Left (45 %), the 3D scene: the platform among the obstacles, both trajectories, the active constraints, seen from
     beyond the goal. Right, a 3-column grid like the paper's figures: the top-view trajectory (the outline every
-    second), the errors e, the controls u with ±u_max; V_c, U, N'; the clearance, the tracking error (physics against
-    the twin), the velocity error and the controller's diagnostics (views without data, e.g. tracking in a one-mode
+    second; the time-optimal path if it was solved), the errors e, the controls u with ±u_max (and the plan's); V_c,
+    U, N'; the clearance, the tracking error (physics against the twin, or against the time-optimal plan it
+    tracked), the velocity error and the controller's diagnostics (views without data, e.g. tracking in a one-mode
     run, are left out). Each plot's y range is fixed to its data. The time panel is collapsed to its play bar, paused
     at the start.
     """
@@ -92,6 +93,8 @@ def blueprint(data: RecordingData) -> Any:
     top_contents = ["$origin/obstacles", "$origin/zones", "$origin/goal/**", "$origin/floor"]
     for m in modes:
         top_contents += [f"$origin/{m}/path", f"$origin/{m}/snapshots", f"$origin/{m}/platform/outline"]
+    if data.optimal is not None:
+        top_contents += ["$origin/optimal/path", "$origin/optimal/platform/outline"]
     scene = rrb.Spatial3DView(
         name="Scene",
         origin="world",

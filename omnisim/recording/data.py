@@ -29,6 +29,24 @@ MODES = ("physics", "twin")
 
 
 @dataclass(frozen=True)
+class PlanData:
+    """The time-optimal plan of a run: T* [s], the mesh node times t (N + 1,) [s], the poses q (N + 1, 3)
+    [m, m, rad] at the nodes and the rim speeds u (N + 1, n) [m/s] (u[k] held on [t_k, t_k+1), 0 at the end)."""
+
+    time: float
+    t: np.ndarray
+    q: np.ndarray
+    u: np.ndarray
+
+    @classmethod
+    def of(cls, doc: dict) -> PlanData:
+        """From a solve's object (:func:`omnisim.runs.optimal_plan.solve_scenario`)."""
+        traj = doc["trajectory"]
+        t, q, u = (np.asarray(traj[k], dtype=float) for k in ("t", "q", "u"))
+        return cls(float(doc["time"]), t, q.reshape(-1, 3), u.reshape(t.shape[0], -1))
+
+
+@dataclass(frozen=True)
 class RecordingData:
     """Everything a recording is made of, as plain arrays (it pickles cheaply to the writer process).
 
@@ -43,6 +61,8 @@ class RecordingData:
         wheel_radius: r [m], to turn rim speeds into wheel rates.
         platform: the platform's geoms (see :mod:`omnisim.physics.visual`).
         mode: the run's mode, ``physics``, ``kinematic`` or ``both``.
+        optimal: the time-optimal plan (T* at u_max), None when none was solved or its solve failed.
+        reference: the time-optimal plan as the physics loop tracked it, None unless it tracked one.
     """
 
     name: str
@@ -57,6 +77,8 @@ class RecordingData:
     wheel_radius: float
     platform: PlatformVisual
     mode: str = "both"
+    optimal: PlanData | None = None
+    reference: Trace | None = None
 
     @property
     def recording_name(self) -> str:
@@ -66,6 +88,11 @@ class RecordingData:
     def trace(self, mode: str) -> Trace | None:
         """The trace of ``physics`` or ``twin``."""
         return self.physics if mode == "physics" else self.twin
+
+    @property
+    def tracked(self) -> Trace | None:
+        """What the physics is measured against in the tracking plot: the plan it tracked, else the twin."""
+        return self.reference if self.reference is not None else self.twin
 
     @property
     def body_mode(self) -> str:
@@ -78,6 +105,8 @@ def recording_data(result: RunResult, recording_id: str | None = None) -> Record
     scenario = result.scenario
     obstacles = np.array([(c.center[0], c.center[1], c.radius) for c in scenario.obstacles], dtype=float).reshape(-1, 3)
     geometry = scenario.geometry
+    plans = result.optimal
+    optimal = PlanData.of(plans.bound) if plans is not None and plans.bound["success"] else None
     return RecordingData(
         name=scenario.name,
         recording_id=recording_id or str(uuid.uuid4()),
@@ -91,4 +120,6 @@ def recording_data(result: RunResult, recording_id: str | None = None) -> Record
         wheel_radius=float(geometry.wheel_radius),
         platform=result.platform,
         mode=result.mode,
+        optimal=optimal,
+        reference=result.reference,
     )

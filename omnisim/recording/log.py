@@ -43,12 +43,14 @@ entity path                            archetype       rows    what
 ``plots/n_active/<m>``                 Scalars         T       N', the number of active constraints
 ``plots/clearance/<m>``                Scalars         T       the smallest platform-obstacle distance [m]
                                                                (absent without obstacles)
-``plots/tracking``                     Scalars         T_phys  physics against the twin at the same instant:
+``plots/tracking``                     Scalars         T_phys  physics against the twin (or the time-optimal
+                                                               plan it tracked) at the same instant:
                                                                position error [m], heading error [rad]
 ``plots/velocity_error/physics``       Scalars         T       q̇ - J(q) u, measured minus commanded
                                                                [m/s, m/s, rad/s]
 ``plots/diagnostics/<m>``              Scalars         T       the controller's ``diagnostics``, one series per
                                                                name (absent when it reports none)
+``world/optimal/...``, ``plots/u/...`` (see :mod:`omnisim.recording.optimal`) the time-optimal plan, if solved
 ====================================== =============== ======= ================================================
 
 Each ``plots/...`` entity also has a static ``SeriesLines`` (names, colours, widths): each line is named by its
@@ -72,7 +74,8 @@ from omnisim.core.rotation import yaw_quaternions_xyzw
 from omnisim.core.trace import Trace
 from omnisim.recording import style
 from omnisim.recording.blueprint import blueprint
-from omnisim.recording.data import APPLICATION_ID, MODES, TIMELINE, RecordingData
+from omnisim.recording.columns import send_series, series_name, strip_array, time_index
+from omnisim.recording.data import APPLICATION_ID, MODES, RecordingData
 from omnisim.recording.geometry import (
     active_segments,
     capsule_base,
@@ -86,6 +89,7 @@ from omnisim.recording.geometry import (
     wheel_angles,
     wheel_transforms,
 )
+from omnisim.recording.optimal import log_optimal
 
 
 def log_recording(data: RecordingData, path: Path) -> None:
@@ -106,6 +110,7 @@ def log_recording(data: RecordingData, path: Path) -> None:
             if tr is not None:
                 _log_mode(rec, data, mode, tr)
         _log_plots(rec, data)
+        log_optimal(rec, data)
         rec.flush()
     finally:
         rec.disconnect()  # drops the file sink: the footer is written and the file closed
@@ -179,12 +184,6 @@ def _log_scene(rec: Any, data: RecordingData) -> None:
     )
 
 
-def _time(t: np.ndarray) -> list[Any]:
-    import rerun as rr
-
-    return [rr.TimeColumn(TIMELINE, duration=np.asarray(t, dtype=float))]
-
-
 def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     """The moving scene of one mode: the platform, its paths and its active constraints."""
     import rerun as rr
@@ -195,7 +194,7 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     trans = np.column_stack([q[:, :2], np.full(tr.n_samples, z_sides)])
     rec.send_columns(
         f"{base}/platform",
-        indexes=_time(tr.t),
+        indexes=time_index(tr.t),
         columns=rr.Transform3D.columns(translation=trans, quaternion=yaw_quaternions_xyzw(q[:, 2])),
     )
     rec.log(
@@ -214,13 +213,13 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
         f"{base}/path", rr.LineStrips3D([path], colors=[style.MODE_COLOR[mode]], radii=style.PATH_RADIUS), static=True
     )
     idx, points, lengths = trail_rows(q)
-    strips = _strip_array(points, lengths)
+    strips = strip_array(points, lengths)
     rec.log(
         f"{base}/trail",
         rr.LineStrips3D.from_fields(colors=[style.MODE_COLOR[mode]], radii=style.TRAIL_RADIUS),
         static=True,
     )
-    rec.send_columns(f"{base}/trail", indexes=_time(tr.t[idx]), columns=rr.LineStrips3D.columns(strips=strips))
+    rec.send_columns(f"{base}/trail", indexes=time_index(tr.t[idx]), columns=rr.LineStrips3D.columns(strips=strips))
 
     segments, counts = active_segments(tr, tr.info.get("epsilon", data.epsilon), z_sides)  # type: ignore[arg-type]
     rec.log(
@@ -230,7 +229,7 @@ def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
     )
     rec.send_columns(
         f"{base}/constraints",
-        indexes=_time(tr.t),
+        indexes=time_index(tr.t),
         columns=rr.LineStrips3D.columns(strips=segments).partition(counts),
     )
 
@@ -253,7 +252,7 @@ def _log_plan(rec: Any, base: str, mode: str, tr: Trace, z: float) -> None:
     if paths:
         pts = [np.asarray(p["points"], dtype=float).reshape(-1, 2) for p in paths]  # type: ignore[index]
         flat = np.concatenate([np.column_stack([p, np.full(p.shape[0], z)]) for p in pts])
-        strips = _strip_array(flat, np.array([p.shape[0] for p in pts]))
+        strips = strip_array(flat, np.array([p.shape[0] for p in pts]))
         rec.log(
             f"{base}/plan",
             rr.LineStrips3D.from_fields(colors=[style.PLAN_COLOR[mode]], radii=style.PLAN_RADIUS),
@@ -262,7 +261,7 @@ def _log_plan(rec: Any, base: str, mode: str, tr: Trace, z: float) -> None:
         times = np.array([float(p["t"]) for p in paths])  # type: ignore[index]
         rec.send_columns(
             f"{base}/plan",
-            indexes=_time(times),
+            indexes=time_index(times),
             columns=rr.LineStrips3D.columns(strips=strips).partition([1] * len(pts)),
         )
     sub = tr.extra.get("subgoal")
@@ -275,7 +274,8 @@ def _log_plan(rec: Any, base: str, mode: str, tr: Trace, z: float) -> None:
                 rr.Points3D.from_fields(colors=[style.SUBGOAL_COLOR[mode]], radii=style.SUBGOAL_RADIUS),
                 static=True,
             )
-            rec.send_columns(f"{base}/subgoal", indexes=_time(tr.t[ok]), columns=rr.Points3D.columns(positions=pos))
+            columns = rr.Points3D.columns(positions=pos)
+            rec.send_columns(f"{base}/subgoal", indexes=time_index(tr.t[ok]), columns=columns)
 
 
 def diagnostics(tr: Trace) -> tuple[list[str], np.ndarray] | None:
@@ -284,18 +284,6 @@ def diagnostics(tr: Trace) -> tuple[list[str], np.ndarray] | None:
     if not names:
         return None
     return [k.removeprefix("diag.") for k in names], np.column_stack([tr.extra[k] for k in names])
-
-
-def _strip_array(points: np.ndarray, lengths: np.ndarray) -> Any:
-    """Line strips as one Arrow array, built from flat arrays (no per-strip Python conversion)."""
-    import pyarrow as pa
-    import rerun as rr
-
-    kind = rr.components.LineStrip3DBatch([]).as_arrow_array().type
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
-    flat = pa.array(np.asarray(points, dtype=np.float32).ravel())
-    values = pa.FixedSizeListArray.from_arrays(flat, type=kind.value_type)
-    return pa.ListArray.from_arrays(pa.array(offsets), values, type=kind)
 
 
 def _log_platform(rec: Any, data: RecordingData, base: str, tr: Trace) -> None:
@@ -358,28 +346,9 @@ def _log_platform(rec: Any, data: RecordingData, base: str, tr: Trace) -> None:
         trans, quat = wheel_transforms(part, phi[:, i])
         rec.send_columns(
             f"{base}/{part.name}",
-            indexes=_time(tr.t),
+            indexes=time_index(tr.t),
             columns=rr.Transform3D.columns(translation=trans, quaternion=quat),
         )
-
-
-def _series(rec: Any, path: str, t: np.ndarray, values: np.ndarray, names, colors, widths: float = 1.5) -> None:
-    """A time series entity: static styles, then every sample in one ``send_columns``."""
-    import rerun as rr
-
-    values = np.asarray(values, dtype=float).reshape(len(t), -1)
-    k = values.shape[1]
-    rec.log(
-        path,
-        rr.SeriesLines(names=list(names)[:k], colors=list(colors)[:k], widths=[widths] * k),
-        static=True,
-    )
-    rec.send_columns(path, indexes=_time(t), columns=rr.Scalars.columns(scalars=values))
-
-
-def series_name(symbol: str, mode: str | None, unit: str | None) -> str:
-    """A plotted line's name in the legend: the symbol, the mode it comes from, its unit (``u2 twin [m/s]``)."""
-    return " ".join(x for x in (symbol, mode, f"[{unit}]" if unit else None) if x)
 
 
 #: The units of e = q - q_f, of the velocity error q̇ - J(q)u, per component.
@@ -396,21 +365,21 @@ def _log_plots(rec: Any, data: RecordingData) -> None:
         width = style.SERIES_WIDTH[mode]
         color = [style.MODE_COLOR[mode]]
         e_names = [series_name(f"e{i + 1}", mode, unit) for i, unit in enumerate(E_UNITS)]
-        _series(rec, f"plots/e/{mode}", tr.t, tr.e, e_names, style.E_COLORS[mode], width)
+        send_series(rec, f"plots/e/{mode}", tr.t, tr.e, e_names, style.E_COLORS[mode], width)
         n = tr.u.shape[1]
         u_names = [series_name(f"u{i + 1}", mode, "m/s") for i in range(n)]
-        _series(rec, f"plots/u/{mode}", tr.t, tr.u, u_names, style.u_colors(n, mode), width)
-        _series(rec, f"plots/V/{mode}", tr.t, tr.V, [series_name("V_c", mode, None)], color, width)
-        _series(rec, f"plots/U/{mode}", tr.t, tr.U, [series_name("U", mode, None)], color, width)
-        _series(rec, f"plots/n_active/{mode}", tr.t, tr.n_active, [series_name("N'", mode, None)], color, width)
+        send_series(rec, f"plots/u/{mode}", tr.t, tr.u, u_names, style.u_colors(n, mode), width)
+        send_series(rec, f"plots/V/{mode}", tr.t, tr.V, [series_name("V_c", mode, None)], color, width)
+        send_series(rec, f"plots/U/{mode}", tr.t, tr.U, [series_name("U", mode, None)], color, width)
+        send_series(rec, f"plots/n_active/{mode}", tr.t, tr.n_active, [series_name("N'", mode, None)], color, width)
         if data.obstacles.size and np.isfinite(tr.clearance).any():
             names = [series_name("clearance", mode, "m")]
-            _series(rec, f"plots/clearance/{mode}", tr.t, tr.clearance, names, color, width)
+            send_series(rec, f"plots/clearance/{mode}", tr.t, tr.clearance, names, color, width)
         diag = diagnostics(tr)
         if diag is not None:
             names, values = diag
             colors = style.u_colors(len(names), mode)
-            _series(
+            send_series(
                 rec,
                 f"plots/diagnostics/{mode}",
                 tr.t,
@@ -420,7 +389,7 @@ def _log_plots(rec: Any, data: RecordingData) -> None:
                 width,
             )
         if mode == "physics" and "velocity_error" in tr.extra:
-            _series(
+            send_series(
                 rec,
                 "plots/velocity_error/physics",
                 tr.t,
@@ -433,10 +402,10 @@ def _log_plots(rec: Any, data: RecordingData) -> None:
     if ref is not None:
         limits = np.column_stack([np.full(ref.n_samples, ref.u_max), np.full(ref.n_samples, -ref.u_max)])
         names = [series_name("+u_max", None, "m/s"), series_name("-u_max", None, "m/s")]
-        _series(rec, "plots/u/limits", ref.t, limits, names, [style.LIMIT_COLOR] * 2, style.LIMIT_WIDTH)
-    if data.physics is not None and data.twin is not None:
-        err = tracking_errors(data.physics, data.twin)
-        _series(
+        send_series(rec, "plots/u/limits", ref.t, limits, names, [style.LIMIT_COLOR] * 2, style.LIMIT_WIDTH)
+    if data.physics is not None and data.tracked is not None:
+        err = tracking_errors(data.physics, data.tracked)
+        send_series(
             rec,
             "plots/tracking",
             data.physics.t[: err.shape[0]],

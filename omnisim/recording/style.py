@@ -24,7 +24,7 @@ TRAIL_ROWS = 250
 SNAPSHOT_PERIOD = 1.0
 
 # --- line radii [m] ------------------------------------------------------------------------------------------------
-OUTLINE_RADIUS = {"physics": 0.01, "twin": 0.02}
+OUTLINE_RADIUS = {"physics": 0.01, "twin": 0.02, "optimal": 0.015}
 PATH_RADIUS = 0.015
 TRAIL_RADIUS = 0.04
 CONSTRAINT_RADIUS = 0.05
@@ -45,6 +45,8 @@ GOAL_COLOR = (90, 225, 110)
 CONSTRAINT_COLOR = {"physics": (255, 235, 70), "twin": (235, 100, 255)}
 PLAN_COLOR = {"physics": (120, 255, 200), "twin": (120, 170, 255)}
 SUBGOAL_COLOR = {"physics": (120, 255, 200), "twin": (120, 170, 255)}
+#: The time-optimal plan: its path, its outline and its rim speeds' curves.
+OPTIMAL_COLOR = (240, 240, 240)
 E_COLORS = {
     "physics": ((240, 80, 80), (90, 210, 90), (90, 150, 255)),
     "twin": ((255, 170, 170), (170, 240, 170), (170, 200, 255)),
@@ -56,15 +58,18 @@ BACKGROUND = [18, 20, 24]
 GRID_COLOR = [255, 255, 255, 40]
 
 # --- time-series line widths [ui points] ---------------------------------------------------------------------------
-SERIES_WIDTH = {"physics": 2.0, "twin": 1.2}
+SERIES_WIDTH = {"physics": 2.0, "twin": 1.2, "optimal": 1.0}
 LIMIT_WIDTH = 1.0
 TRACKING_WIDTH = 2.0
 VELOCITY_ERROR_WIDTH = 1.5
 
 
 def u_colors(n: int, mode: str) -> list[tuple[int, ...]]:
-    """The colours of u_1 .. u_n: the palette in turn, lightened towards white for the twin."""
+    """The colours of u_1 .. u_n: the palette in turn, lightened towards white for the twin, darkened for the
+    time-optimal plan."""
     colors = [U_COLORS[i % len(U_COLORS)] for i in range(n)]
     if mode == "twin":
         colors = [tuple(int(0.55 * c + 0.45 * 255) for c in col) for col in colors]
+    elif mode == "optimal":
+        colors = [tuple(int(0.6 * c) for c in col) for col in colors]
     return colors
