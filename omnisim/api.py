@@ -71,12 +71,15 @@ class ScenarioResult(RunResult):
             ``clearance`` [m] (the smallest platform-obstacle distance), and ``extra`` columns by name.
         kinematic: the ideal kinematic twin's trace (None if it did not run), the same columns.
         platform, model: the platform's look for the recording and the compiled MuJoCo model of the physics run.
+        optimal: the time-optimal plans (``bound``: T* and its plan; ``reference``: the plan tracked with
+            ``controller.reference: optimal``), None when none was solved.
+        reference: the time-optimal plan as the physics loop tracked it (a trace at the control instants), or None.
     """
 
     def write(self, out: str | Path = "runs", record: bool = True) -> Path:
         """Write the run's folder, as ``omnisim run --out OUT`` does: ``OUT/<name>/metrics.json`` and, with
-        ``record``, ``OUT/<name>/recording.rrd`` (open it with ``omnisim view``). Each file is written whole
-        (a temporary file renamed into place), the recording first.
+        ``record``, ``OUT/<name>/recording.rrd`` (open it with ``omnisim view``), and ``OUT/<name>/optimal.json``
+        when T* was solved. Each file is written whole (a temporary file renamed into place), metrics.json last.
 
         Returns:
             The run's folder.
@@ -85,6 +88,12 @@ class ScenarioResult(RunResult):
         from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, metrics_json, run_dir
 
         folder = run_dir(Path(out), self.scenario.name)
+        if self.optimal is not None:
+            from omnisim.atomic import atomic_write_json
+            from omnisim.runs.optimal_plan import plan_file
+            from omnisim.runs.output import OPTIMAL_FILE
+
+            atomic_write_json(folder / OPTIMAL_FILE, plan_file(self.optimal.bound))
         if record:
             from omnisim.recording.writer import write_recording
 
@@ -98,6 +107,7 @@ def run_scenario(
     mode: str | None = None,
     *,
     loop: str | None = None,
+    optimal: bool = False,
 ) -> ScenarioResult:
     """Run a scenario and compute its metrics; nothing is written (see :meth:`ScenarioResult.write`).
 
@@ -105,6 +115,9 @@ def run_scenario(
         scenario: a :class:`~omnisim.runs.scenario.Scenario`, or what :func:`load_scenario` takes.
         mode: ``"physics"``, ``"kinematic"`` or ``"both"``; None: the file's ``simulation.mode``.
         loop: ``"direct"`` or ``"reference"`` to override ``controller.loop``; None: the file's.
+        optimal: also solve the time-optimal bound T* (the extra ``optimal``): ``metrics["optimal"]`` (T* [s],
+            each mode's time to the goal over T*), the plan in ``.optimal`` and, from ``.write``, ``optimal.json``.
+            A scenario with ``controller.reference: optimal`` solves it anyway.
 
     Returns:
         The :class:`ScenarioResult`: ``.metrics``, ``.physics``, ``.kinematic``, ``.write(out)``.
@@ -121,7 +134,11 @@ def run_scenario(
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if loop is not None:
         sc = sc.override(controller={"loop": loop})
-    result = run(sc, mode)
+    if optimal:
+        from omnisim.core.optimal import casadi_module
+
+        casadi_module()  # without the solver: an error naming the extra, before anything runs
+    result = run(sc, mode, optimal=bool(optimal))
     return ScenarioResult(**{f.name: getattr(result, f.name) for f in fields(RunResult)})
 
 
