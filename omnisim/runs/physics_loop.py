@@ -6,8 +6,9 @@ constraints from MuJoCo's distances, and the controller (:class:`~omnisim.core.d
 controller of the interface, its command checked and clipped to ±u_max) gives u (ω = u / r to the velocity
 actuators).
 ``controller.loop: reference`` is the paper's architecture: the twin, planned with (1 - headroom)·u_max, is the
-reference, tracked by :class:`~omnisim.core.tracking.ReferenceTracker` (feedforward of its rate at the measured
-heading plus a bounded pose feedback, every |u_i| ≤ u_max).
+reference (with ``controller.reference: optimal`` the time-optimal plan under that bound,
+:func:`~omnisim.runs.optimal_plan.plan_reference`), tracked by :class:`~omnisim.core.tracking.ReferenceTracker`
+(feedforward of its rate at the measured heading plus a bounded pose feedback, every |u_i| ≤ u_max).
 
 A run that goes unstable (NaN, a MuJoCo warning, the chassis tipping past 30°) or whose controller fails (it raised,
 or returned a wrong shape or a non-finite command) stops at once; its trace carries ``info["error"]``.
@@ -43,7 +44,8 @@ def run_physics(
     progress: Progress | None = None,
     timings: dict[str, float] | None = None,
 ) -> tuple[Trace, World]:
-    """The physics loop of a scenario; with ``reference`` (a twin trace) the reference loop, else direct.
+    """The physics loop of a scenario; with ``reference`` (the trace it tracks: the twin, or the time-optimal plan)
+    the reference loop, else direct.
 
     Returns the trace and the :class:`~omnisim.physics.world.World` it ran in. ``timings``, if given, receives the wall
     times [s] of the ``setup`` (world, field, buffers), the ``loop`` and the ``post``-processing (for benchmarks).
