@@ -70,3 +70,21 @@ def test_without_casadi_both_are_exit_2_naming_the_extra(tmp_path: Path) -> None
     assert flag.startswith("omnisim run: error: --optimal:") and "pip install 'omnisim[optimal]'" in flag
     assert str(reference) in key and "'controller.reference'" in key and "'omnisim[optimal]'" in key
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_ratio_is_null_without_a_goal_or_without_t_star() -> None:
+    """The block's ratio is each mode's time to the goal over T*, null where either is missing (no solver needed:
+    the block is built from a solve's object)."""
+    import math
+
+    from omnisim.runs.optimal_plan import OptimalPlans, optimal_block
+
+    solved = {"success": True, "time": 2.0, "status": "Solve_Succeeded", "model": "rigid", "tolerance": 0.005}
+    solved |= {"converged": True, "sides": ["left"], "switches": 3, "lower_bound": 1.5}
+    blocks = {"physics": {"time_to_goal": 3.0}, "kinematic": {"time_to_goal": None}}
+    block = optimal_block(OptimalPlans(solved), blocks)
+    assert block["ratio"] == {"physics": 1.5, "kinematic": None} and block["sides"] == ["left"]
+    assert "reference_time" not in block
+    failed = solved | {"success": False, "time": math.nan, "status": "no warm start solved"}
+    block = optimal_block(OptimalPlans(failed), {"physics": {"time_to_goal": 3.0}, "kinematic": None})
+    assert block["time"] is None and block["success"] is False and block["ratio"] == {"physics": None}
