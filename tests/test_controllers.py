@@ -170,6 +170,13 @@ def test_a_users_controller_by_the_command_line_beside_the_built_in_law(user_dir
     assert one.returncode == 0, one.stderr
     assert (user_dir / "one" / "user-proportional" / "metrics.json").is_file()
     assert one.stdout.splitlines()[0].split()[:2] == ["scenario", "mode"]
+    # --json names each controller's own metrics.json
+    both = omnisim("run", str(path), "--controller", "lyapunov", "--controller", "ctl.py:Proportional", "--mode",
+                   "kinematic", "--no-record", "--json", "--out", str(user_dir / "js"), cwd=user_dir)  # fmt: skip
+    assert both.returncode == 0, both.stderr
+    rows = json.loads(both.stdout)["runs"]
+    assert [Path(r["metrics"]).parent.name for r in rows] == ["lyapunov", "Proportional"]
+    assert all(json.loads(Path(r["metrics"]).read_text())["controller"].endswith(r["controller"]) for r in rows)
 
 
 # --- the built-in law through the interface ----------------------------------------------------------------------

@@ -245,7 +245,10 @@ def summary_document(outcomes: Sequence[Outcome], names: Sequence[str], out: Pat
         if o.error:
             runs.append({"scenario": o.name, "result": "ERROR", "metrics": None, "error": o.error})
         else:
-            runs.append({**o.row, "metrics": str(run_dir(out, o.name) / METRICS_FILE), "error": None})
+            folder = run_dir(out, o.name)
+            if o.row.get("controller"):  # several controllers: out/<name>/<controller>/
+                folder = folder / o.row["controller"]
+            runs.append({**o.row, "metrics": str(folder / METRICS_FILE), "error": None})
     met = sum(o.passed for o in outcomes)
     return {"runs": runs, "met": met, "total": len(outcomes), "passed": met == len(outcomes), "out": str(out)}
 
