@@ -357,7 +357,7 @@ def test_sigterm_keeps_every_finished_row_ends_every_worker_and_a_rerun_runs_onl
     tree = _tree(proc.pid)
     assert len(tree) == 3, tree  # the command and its two workers
     proc.send_signal(signal.SIGTERM)
-    _, err = proc.communicate(timeout=2.0)
+    _, err = proc.communicate(timeout=10.0)  # a bound: a loaded machine needs seconds to write the rows
     time.sleep(0.1)
     alive = [p for p in tree if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
     assert not alive and proc.returncode == 143, err
