@@ -99,6 +99,23 @@ def casadi_module():
     return casadi
 
 
+def add_obstacles(opti, problem: OptimalProblem, poses, guess_poses: np.ndarray) -> None:
+    """Keep the outline at the poses (3, P) (CasADi expressions, their starting values ``guess_poses``) clear of
+    every obstacle: one separating-angle variable per pose and circle (see the module docstring)."""
+    ca = casadi_module()
+    outline = np.asarray(problem.geometry.outline)
+    c, s = ca.cos(poses[2, :]), ca.sin(poses[2, :])
+    for ob in problem.obstacles:
+        cx, cy = ob.center
+        angle = opti.variable(1, poses.shape[1])
+        nx, ny = ca.cos(angle), ca.sin(angle)
+        for vx, vy in outline:
+            wx = poses[0, :] + c * vx - s * vy
+            wy = poses[1, :] + s * vx + c * vy
+            opti.subject_to(nx * (cx - wx) + ny * (cy - wy) >= ob.radius + problem.clearance)
+        opti.set_initial(angle, np.arctan2(cy - guess_poses[1], cx - guess_poses[0]))
+
+
 def solve_mesh(
     problem: OptimalProblem,
     guess: MeshGuess,
@@ -141,19 +158,7 @@ def solve_mesh(
     opti.subject_to(opti.bounded(-problem.u_max, rims, problem.u_max))
     opti.subject_to(opti.bounded(1e-3 * guess.time, t_final, 50.0 * guess.time))
 
-    poses = ca.horzcat(q, m)
-    guess_poses = np.concatenate([guess.nodes, guess.midpoints]).T
-    outline = np.asarray(geometry.outline)
-    c, s = ca.cos(poses[2, :]), ca.sin(poses[2, :])
-    for ob in problem.obstacles:
-        cx, cy = ob.center
-        angle = opti.variable(1, 2 * n + 1)
-        nx, ny = ca.cos(angle), ca.sin(angle)
-        for vx, vy in outline:
-            wx = poses[0, :] + c * vx - s * vy
-            wy = poses[1, :] + s * vx + c * vy
-            opti.subject_to(nx * (cx - wx) + ny * (cy - wy) >= ob.radius + problem.clearance)
-        opti.set_initial(angle, np.arctan2(cy - guess_poses[1], cx - guess_poses[0]))
+    add_obstacles(opti, problem, ca.horzcat(q, m), np.concatenate([guess.nodes, guess.midpoints]).T)
 
     if smooth_within is None:
         opti.minimize(t_final)

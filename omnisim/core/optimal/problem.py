@@ -9,6 +9,21 @@ three wheels:
 - ``paper``: the paper's (3) for more wheels, ``ξ = K(0) u`` (least squares) with ``|u_i| ≤ u_max``, which is what
   the kinematic twin integrates. Its twists form a larger set: the rigid motion ``K u`` has rim speeds ``W K u``
   up to 1.5 u_max on the square four-wheel platform (the wheels would slip), so T* is smaller.
+
+Both start and end at rest but move at once: the rim speeds may jump at any instant (no inertia). Two optional
+limits make the velocity a state that starts and ends at rest, u(0) = u(T) = 0 (see
+:mod:`~omnisim.core.optimal.inertial`):
+
+- ``accel_max`` = a_max [m/s²]: every rim acceleration ``|du_i/dt| ≤ a_max`` (the rim speeds piecewise linear);
+- ``dynamics`` (a :class:`~omnisim.core.dynamics.RigidDynamics`): the torque-limited rigid body instead,
+  ``M q̈ = W(θ)ᵀ f`` with rim forces ``|f_i| ≤ F`` (its rim accelerations depend on the direction, and on the
+  spin: what the physical platform can do at its torque limit, from its mass, inertia and torque limit).
+
+With ``dynamics``, ``goal_tolerance`` = (ρ [m], ρ_θ [rad]) replaces "at rest at the goal" by what the time to the
+goal measures (the first instant after which the errors stay within the tolerance): at T the errors are within it
+and the velocity is one from which the platform can still stop inside it, ``|ṗ| ≤ 2√(A ρ)``, ``|ω| ≤ 2√(α ρ_θ)``
+(A, α its largest accelerations: ahead of it the tolerance leaves at most 2ρ). That is a relaxation: its T is a
+lower bound on any time to the goal the platform can reach.
 """
 
 from __future__ import annotations
@@ -19,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from omnisim.core.dynamics import RigidDynamics
 from omnisim.core.obstacles import Circle
 from omnisim.core.params import finite, vector
 from omnisim.core.vehicle import VehicleGeometry
@@ -41,6 +57,11 @@ class OptimalProblem:
         obstacles: vertical circles the outline must stay clear of.
         clearance: the smallest allowed side-circle distance c^j [m], >= 0 (0: the paper's c^j ≥ 0).
         model: ``rigid`` or ``paper`` (see the module docstring).
+        accel_max: bound on every rim acceleration |du_i/dt| [m/s²], > 0; None (default): no bound, the problem
+            and its results exactly as without the field.
+        dynamics: the torque-limited rigid-body model (``rigid`` wheels only; not with ``accel_max``); None: none.
+        goal_tolerance: (position [m], heading [rad]), both > 0: end within them at a speed that can still stop
+            inside (needs ``dynamics``); None: at rest exactly at the goal.
     """
 
     geometry: VehicleGeometry
@@ -50,6 +71,9 @@ class OptimalProblem:
     obstacles: tuple[Circle, ...] = ()
     clearance: float = 0.0
     model: str = "rigid"
+    accel_max: float | None = None
+    dynamics: RigidDynamics | None = None
+    goal_tolerance: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.geometry, VehicleGeometry):
@@ -64,8 +88,50 @@ class OptimalProblem:
         object.__setattr__(self, "obstacles", obstacles)
         if self.model not in MODELS:
             raise ParameterError(f"{_WHERE}: model must be one of {', '.join(MODELS)}, got {self.model!r}")
+        self._check_inertia()
         if np.allclose(self.start, self.goal, rtol=0.0, atol=1e-12):
             raise ParameterError(f"{_WHERE}: start and goal coincide ({self.start!r}); T* = 0, nothing to solve")
+
+    def _check_inertia(self) -> None:
+        if self.accel_max is not None:
+            a = finite(_WHERE, "accel_max", self.accel_max, positive=True, unit="m/s²")
+            object.__setattr__(self, "accel_max", a)
+        if self.dynamics is not None:
+            if not isinstance(self.dynamics, RigidDynamics):
+                raise ParameterError(f"{_WHERE}: dynamics must be a RigidDynamics, got {self.dynamics!r}")
+            if self.accel_max is not None:
+                raise ParameterError(f"{_WHERE}: accel_max and dynamics exclude each other (give one)")
+            if self.model != "rigid":
+                raise ParameterError(f"{_WHERE}: dynamics needs the rigid model, got model {self.model!r}")
+            self.dynamics.check_isotropic(self.geometry)
+        if self.goal_tolerance is not None:
+            if self.dynamics is None:
+                raise ParameterError(f"{_WHERE}: goal_tolerance needs dynamics (its stopping distances)")
+            try:
+                rho, rho_theta = self.goal_tolerance
+            except (TypeError, ValueError):
+                raise ParameterError(
+                    f"{_WHERE}: goal_tolerance must be (position [m], heading [rad]), got {self.goal_tolerance!r}"
+                ) from None
+            tol = (
+                finite(_WHERE, "goal_tolerance position", rho, positive=True, unit="m"),
+                finite(_WHERE, "goal_tolerance heading", rho_theta, positive=True, unit="rad"),
+            )
+            object.__setattr__(self, "goal_tolerance", tol)
+
+    @property
+    def inertial(self) -> bool:
+        """Whether the velocity is a state (``accel_max`` or ``dynamics`` given): start and end at rest."""
+        return self.accel_max is not None or self.dynamics is not None
+
+    def terminal_speeds(self) -> tuple[float, float]:
+        """With ``goal_tolerance``: (|ṗ| [m/s], |ω| [rad/s]) the largest from which the platform can still stop
+        within it, 2√(A ρ) and 2√(α ρ_θ); (0, 0) without."""
+        if self.goal_tolerance is None or self.dynamics is None:
+            return 0.0, 0.0
+        peak, spin = self.dynamics.peak_accelerations(self.geometry)
+        rho, rho_theta = self.goal_tolerance
+        return 2.0 * math.sqrt(peak * rho), 2.0 * math.sqrt(spin * rho_theta)
 
     @classmethod
     def of(
@@ -77,9 +143,24 @@ class OptimalProblem:
         obstacles: Sequence[Circle] = (),
         clearance: float = 0.0,
         model: str = "rigid",
+        accel_max: float | None = None,
+        dynamics: RigidDynamics | None = None,
+        goal_tolerance: Sequence[float] | None = None,
     ) -> OptimalProblem:
         """Build from sequences (numpy arrays included)."""
-        return cls(geometry, tuple(start), tuple(goal), u_max, tuple(obstacles), clearance, model)  # type: ignore[arg-type]
+        tol = None if goal_tolerance is None else tuple(goal_tolerance)
+        return cls(
+            geometry,
+            tuple(start),  # type: ignore[arg-type]
+            tuple(goal),  # type: ignore[arg-type]
+            u_max,
+            tuple(obstacles),
+            clearance,
+            model,
+            accel_max,
+            dynamics,
+            tol,  # type: ignore[arg-type]
+        )
 
     @property
     def q0(self) -> np.ndarray:

@@ -76,6 +76,12 @@ class OptimalResult:
         clearance_margin: what was added to the problem's clearance to keep the sides out between poses [m].
         starts: how many warm starts were solved; ``failed_starts`` how many of them IPOPT did not solve.
         wall_time: seconds spent [s].
+        node_twist: plans with inertia (``accel_max`` or ``dynamics``) only, else None: the body twist at the
+            nodes (N + 1, 3); then ``u[k]`` is the rim speed *at* node k (linear in between with ``accel_max``, the
+            plan starting and ending at rest) and ``twist`` the one at each interval's midpoint.
+        accelerations: with inertia, the rim accelerations (N, n) [m/s²], each interval's mean (its constant
+            value with ``accel_max``); else None.
+        forces: with ``dynamics``, the rim forces (N, n) [N] held on each interval; else None.
     """
 
     time: float
@@ -99,9 +105,14 @@ class OptimalResult:
     starts: int
     failed_starts: int
     wall_time: float
+    node_twist: np.ndarray | None = None
+    accelerations: np.ndarray | None = None
+    forces: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        for name in ("t", "q", "u", "twist"):
+        for name in ("t", "q", "u", "twist", "node_twist", "accelerations", "forces"):
+            if getattr(self, name) is None:
+                continue
             arr = np.array(getattr(self, name), dtype=float)
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -119,8 +130,18 @@ class OptimalResult:
 
     def sample(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Poses (M, 3) [m, m, rad] and rim speeds (M, n) [m/s] of the plan at ``times`` [s]: the start held
-        before 0, the goal (at rest) after T*. This is what a tracking loop needs as its reference."""
+        before 0, the goal (at rest) after T*. This is what a tracking loop needs as its reference. With inertia the
+        rim speeds are interpolated linearly between the nodes, the twist too for the poses."""
         h = self.time / self.n_intervals
+        if self.node_twist is not None:
+            from omnisim.core.optimal.inertial_plan import sample_linear
+
+            times = np.asarray(times, dtype=float)
+            q, k = sample_linear(self.q, self.node_twist, h, times)
+            w = np.clip(times / h - np.maximum(k, 0), 0.0, 1.0)[:, None]
+            kk = np.maximum(k, 0)
+            u = np.where((k >= 0)[:, None], (1.0 - w) * self.u[kk] + w * self.u[kk + 1], 0.0)
+            return q, u
         q, k = sample(self.q, self.twist, h, np.asarray(times, dtype=float))
         u = np.where((k >= 0)[:, None], self.u[np.maximum(k, 0)], 0.0)
         return q, u
@@ -150,4 +171,7 @@ class OptimalResult:
         }
         if trajectory:
             out.update(t=self.t.tolist(), q=self.q.tolist(), u=self.u.tolist(), twist=self.twist.tolist())
+            for name in ("node_twist", "accelerations", "forces"):
+                if getattr(self, name) is not None:
+                    out[name] = getattr(self, name).tolist()
         return out

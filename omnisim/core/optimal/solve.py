@@ -6,6 +6,9 @@ line) is solved on a coarse mesh. The solutions are grouped by the side of each 
 class); the best of each class is refined, the mesh doubled until T moves by less than ``tolerance`` (0.5 %).
 The fastest class is the result: a local optimum (the problem is not convex), the best of those reached; its plan
 is then smoothed within T* (1 + 10⁻⁶) so that its segments can be read (see :data:`SMOOTH_SLACK`).
+
+A problem with inertia (``accel_max`` or ``dynamics``) goes the same way through the collocation of
+:mod:`~omnisim.core.optimal.inertial`; its plan is then replayed by :mod:`~omnisim.core.optimal.inertial_plan`.
 """
 
 from __future__ import annotations
@@ -14,11 +17,15 @@ import math
 import time as _time
 from collections.abc import Sequence
 from dataclasses import replace
+from types import SimpleNamespace
 
 import numpy as np
 
 from omnisim.core.obstacles import CircleField
 from omnisim.core.optimal.collocation import MeshSolution, solve_mesh
+from omnisim.core.optimal.inertial import InertialSolution, inertial_doubled, inertial_on_mesh, solve_inertial_mesh
+from omnisim.core.optimal.inertial_plan import dense_poses
+from omnisim.core.optimal.inertial_plan import replay as replay_inertial
 from omnisim.core.optimal.motion import replay, sample
 from omnisim.core.optimal.problem import OptimalProblem
 from omnisim.core.optimal.result import ClassResult, OptimalResult
@@ -47,14 +54,29 @@ def _dense(problem: OptimalProblem, sol: MeshSolution) -> np.ndarray:
     return q
 
 
+_KINEMATIC = SimpleNamespace(solve=solve_mesh, on_mesh=on_mesh, doubled=doubled, dense=_dense)
+_INERTIAL = SimpleNamespace(
+    solve=solve_inertial_mesh,
+    on_mesh=inertial_on_mesh,
+    doubled=inertial_doubled,
+    dense=lambda problem, sol: dense_poses(problem, sol, _DENSE),
+)
+
+
+def _backend(problem: OptimalProblem) -> SimpleNamespace:
+    """The collocation of the problem: rim speeds as controls, or (with inertia) as a state."""
+    return _INERTIAL if problem.inertial else _KINEMATIC
+
+
 def _refine(
     problem: OptimalProblem, coarse: MeshSolution, tolerance: float, n_max: int
 ) -> tuple[MeshSolution, list[tuple[int, float]], bool]:
     """Double the mesh from a coarse solution until T moves by less than ``tolerance`` (or N would pass n_max)."""
+    backend = _backend(problem)
     sol = coarse
     history = [(sol.n_intervals, sol.time)]
     while 2 * sol.n_intervals <= n_max:
-        finer = solve_mesh(problem, doubled(sol))
+        finer = backend.solve(problem, backend.doubled(sol))
         if not finer.success:
             return sol, history, False
         history.append((finer.n_intervals, finer.time))
@@ -104,14 +126,15 @@ def time_optimal(
     elif not problem.obstacles:
         starts += [straight(problem, b) for b in bulges]
 
+    backend = _backend(problem)
     best_per_class: dict[tuple[str, ...], tuple[MeshSolution, str]] = {}
     failed = 0
     for warm in starts:
-        sol = solve_mesh(problem, on_mesh(problem, warm, n_start))
+        sol = backend.solve(problem, backend.on_mesh(problem, warm, n_start))
         if not sol.success:
             failed += 1
             continue
-        sides = obstacle_sides(problem, _dense(problem, sol))
+        sides = obstacle_sides(problem, backend.dense(problem, sol))
         if sides not in best_per_class or sol.time < best_per_class[sides][0].time:
             best_per_class[sides] = (sol, warm.label)
 
@@ -133,7 +156,8 @@ def time_optimal(
 
 def _clearance(problem: OptimalProblem, sol: MeshSolution) -> float:
     """The smallest exact side-circle distance along a solution, between its nodes too [m]."""
-    return float(np.min(CircleField(problem.geometry, problem.obstacles).evaluate_many(_dense(problem, sol))[0]))
+    poses = _backend(problem).dense(problem, sol)
+    return float(np.min(CircleField(problem.geometry, problem.obstacles).evaluate_many(poses)[0]))
 
 
 def _clear_between_nodes(problem: OptimalProblem, sol: MeshSolution) -> tuple[MeshSolution, float]:
@@ -148,7 +172,7 @@ def _clear_between_nodes(problem: OptimalProblem, sol: MeshSolution) -> tuple[Me
         if shortfall <= CLEARANCE_SLACK:
             break
         margin += 1.5 * shortfall
-        again = solve_mesh(replace(problem, clearance=problem.clearance + margin), sol.as_guess())
+        again = _backend(problem).solve(replace(problem, clearance=problem.clearance + margin), sol.as_guess())
         if not again.success:
             margin -= 1.5 * shortfall
             break
@@ -167,9 +191,11 @@ def _assemble(
     best, sol = classes[0]
     sol, margin = _clear_between_nodes(problem, sol)
     tight = replace(problem, clearance=problem.clearance + margin)
-    smooth = solve_mesh(tight, sol.as_guess(), smooth_within=sol.time * (1.0 + SMOOTH_SLACK))
+    smooth = _backend(problem).solve(tight, sol.as_guess(), smooth_within=sol.time * (1.0 + SMOOTH_SLACK))
     if smooth.success:
         sol = smooth
+    if problem.inertial:
+        return _inertial_result(problem, sol, best, classes, tolerance, n_starts, failed, started, margin)
     geometry = problem.geometry
     n = sol.n_intervals
     h = sol.time / n
@@ -204,6 +230,62 @@ def _assemble(
         starts=n_starts,
         failed_starts=failed,
         wall_time=_time.perf_counter() - started,
+    )
+
+
+def _inertial_result(
+    problem: OptimalProblem,
+    sol: InertialSolution,
+    best: ClassResult,
+    classes: list[tuple[ClassResult, MeshSolution]],
+    tolerance: float,
+    n_starts: int,
+    failed: int,
+    started: float,
+    margin: float,
+) -> OptimalResult:
+    """The result of a plan with inertia, from its controls replayed from rest at the start."""
+    from omnisim.core.optimal.inertial import speed_maps
+
+    geometry = problem.geometry
+    lmap, qmap = speed_maps(problem)
+    n = sol.n_intervals
+    h = sol.time / n
+    nodes, mids = replay_inertial(problem, sol.controls, h)
+    rims, mid_rims = nodes[:, 3:] @ qmap.T, mids[:, 3:] @ qmap.T
+    twists = mids[:, 3:] @ lmap.T
+    segs = segments(twists, mid_rims, h, geometry, problem.u_max)
+    changes = sign_changes(segs, geometry.n_wheels)
+    end = nodes[-1, :3] - problem.qf
+    clearance = None
+    if problem.obstacles:
+        dense = dense_poses(problem, sol, _DENSE)
+        clearance = float(np.min(CircleField(geometry, problem.obstacles).evaluate_many(dense)[0]))
+    return OptimalResult(
+        time=sol.time,
+        t=np.arange(n + 1) * h,
+        q=nodes[:, :3],
+        u=rims,
+        twist=twists,
+        segments=tuple(segs),
+        switches=int(sum(changes)),
+        sign_changes=changes,
+        balkcom=None,
+        sides=best.sides,
+        classes=tuple(c for c, _ in classes),
+        status=best.status,
+        success=True,
+        converged=best.converged,
+        tolerance=tolerance,
+        replay_error=(float(math.hypot(end[0], end[1])), float(abs(end[2]))),
+        min_clearance=clearance,
+        clearance_margin=margin,
+        starts=n_starts,
+        failed_starts=failed,
+        wall_time=_time.perf_counter() - started,
+        node_twist=nodes[:, 3:] @ lmap.T,
+        accelerations=np.diff(rims, axis=0) / h,
+        forces=sol.controls if problem.dynamics is not None else None,
     )
 
 
