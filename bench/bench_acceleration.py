@@ -8,6 +8,12 @@ direction 0°, 30°, ..., 330° and as a spin: the rim accelerations and the cha
 wheels are at their torque limit (omnisim.physics.capability.measure_step), beside the theory's.
 
     python bench/bench_acceleration.py [--platform omni3] [--u-max 1.5] [--json]
+    python bench/bench_acceleration.py --drive [SCENARIO.yaml] [--json]   (default: paper simulation 1)
+
+``--drive`` solves the scenario's task with the platform's torque-limited rigid body (``omnisim optimal
+--dynamics``, rest to rest, and ``--to-tolerance``, the lower bound on the time to the goal) and drives the MuJoCo
+physics open loop with the rest-to-rest plan's rim speeds at the control rate: the time to the goal it reaches
+(the runs' metric: within the tolerance from then on) is one that a controller of the physical platform attains.
 """
 
 from __future__ import annotations
@@ -71,6 +77,60 @@ def measure(platform: str, u_max: float) -> dict[str, Any]:
     return {"platform": platform, "u_max": u_max, "theory": theory, "steps": rows}
 
 
+def drive(scenario_path: Path) -> dict[str, Any]:
+    """T of the rigid body (rest to rest, to the tolerance) and the physics driven open loop by its plan."""
+    sys.path.insert(0, str(ROOT))
+    import numpy as np
+
+    from omnisim.core.metrics import _last_exit
+    from omnisim.core.optimal import OptimalProblem, time_optimal
+    from omnisim.physics.capability import platform_dynamics
+    from omnisim.runs.build import physics_world
+    from omnisim.runs.loading import load_scenario
+
+    sc = load_scenario(scenario_path)
+    world = physics_world(sc)
+    dyn = platform_dynamics(world)
+    tol = sc.spec.tolerance
+    u_max, rate = sc.spec.controller.u_max, sc.spec.controller.rate
+    common = (world.geometry, sc.start, sc.goal, u_max, sc.obstacles)
+    plan = time_optimal(OptimalProblem.of(*common, dynamics=dyn))
+    bound = time_optimal(OptimalProblem.of(*common, dynamics=dyn, goal_tolerance=(tol.position, tol.heading)))
+    steps = round(1.0 / (rate * world.model.opt.timestep))
+    times = np.arange(0.0, plan.time + 2.0, 1.0 / rate)
+    _, rims = plan.sample(times)
+    world.reset()
+    poses = []
+    for u in rims:
+        poses.append(world.pose())
+        world.set_rim_speeds(u)
+        world.step(steps)
+    e = np.array(poses) - np.asarray(sc.goal)
+    reached = [
+        _last_exit(times, np.hypot(e[:, 0], e[:, 1]), tol.position),
+        _last_exit(times, np.abs(e[:, 2]), tol.heading),
+    ]
+    return {
+        "scenario": sc.name,
+        "dynamics": {k: getattr(dyn, k) for k in ("mass", "yaw_inertia", "rim_mass", "rim_force")},
+        "rest_to_rest": plan.time,
+        "to_tolerance": bound.time,
+        "open_loop_time_to_goal": None if None in reached else max(reached),
+        "open_loop_final_error": e[-1].tolist(),
+        "rate": rate,
+    }
+
+
+def show_drive(doc: dict[str, Any]) -> None:
+    print(f"{doc['scenario']}: torque-limited rigid body, T rest to rest {doc['rest_to_rest']:.4f} s, to the tolerance")
+    print(f"  (lower bound on the time to the goal) {doc['to_tolerance']:.4f} s")
+    reached = doc["open_loop_time_to_goal"]
+    err = ", ".join(f"{x:+.4f}" for x in doc["open_loop_final_error"])
+    shown = "never" if reached is None else f"{reached:.3f} s"
+    print(f"  physics driven open loop by the plan's rim speeds at {doc['rate']:g} Hz: time to goal {shown},")
+    print(f"  end error ({err})")
+
+
 def show(doc: dict[str, Any]) -> None:
     t = doc["theory"]
     print(f"{doc['platform']}: m = {t['mass']:.3f} kg, I = {t['yaw_inertia']:.4f} kg·m²,")
@@ -94,12 +154,20 @@ def main() -> int:
     parser.add_argument("--platform", default="omni3", help="omni3, omni4 or a vehicle file (default omni3)")
     parser.add_argument("--u-max", type=float, default=1.5, help="rim speed of the fastest wheel [m/s]")
     parser.add_argument("--json", action="store_true", help="print JSON instead of the table")
+    parser.add_argument(
+        "--drive",
+        nargs="?",
+        type=Path,
+        const=ROOT / "scenarios" / "paper" / "1-small-displacement.yaml",
+        metavar="SCENARIO.yaml",
+        help="drive the physics by the rigid body's time-optimal plan (default: paper simulation 1)",
+    )
     args = parser.parse_args()
-    doc = measure(args.platform, args.u_max)
+    doc = drive(args.drive) if args.drive else measure(args.platform, args.u_max)
     if args.json:
         print(json.dumps(doc, indent=1))
     else:
-        show(doc)
+        (show_drive if args.drive else show)(doc)
     return 0
 
 

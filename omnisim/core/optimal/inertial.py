@@ -161,17 +161,20 @@ def solve_inertial_mesh(
         {"print_time": False, "error_on_fail": False},
         {"print_level": 0, "sb": "yes", "max_iter": int(max_iter), "tol": float(tol)},
     )
-    sol = opti.solve()
+    try:
+        value = opti.solve_limited().value
+    except RuntimeError:  # IPOPT failed (e.g. an infeasible smoothing): its last iterate, and the status says so
+        value = opti.debug.value
     stats = opti.stats()
-    time = float(sol.value(t_final))
-    xs = np.asarray(sol.value(x), dtype=float).reshape(3 + k, n + 1).T
-    xms = np.asarray(sol.value(xm), dtype=float).reshape(3 + k, n).T
+    time = float(value(t_final))
+    xs = np.asarray(value(x), dtype=float).reshape(3 + k, n + 1).T
+    xms = np.asarray(value(xm), dtype=float).reshape(3 + k, n).T
     return InertialSolution(
         nodes=xs[:, :3].copy(),
         midpoints=xms[:, :3].copy(),
         speeds=xs[:, 3:].copy(),
         mid_speeds=xms[:, 3:].copy(),
-        controls=np.asarray(sol.value(controls), dtype=float).reshape(controls.shape[0], n).T.copy(),
+        controls=np.asarray(value(controls), dtype=float).reshape(controls.shape[0], n).T.copy(),
         time=time if math.isfinite(time) else math.nan,
         status=str(stats.get("return_status", "unknown")),
         iterations=int(stats.get("iter_count", 0)),
