@@ -211,6 +211,17 @@ def test_tolerance_relaxes_the_rest_to_rest_problem() -> None:
     assert math.hypot(last[0], last[1]) <= v_end + 1e-6 and abs(last[2]) <= w_end + 1e-6
 
 
+def test_failed_solve_returns_its_status() -> None:
+    """Smoothing within a time below the optimum is infeasible: the mesh solve reports IPOPT's failure (success
+    False, which the solver's assembly checks before using it) instead of raising."""
+    from omnisim.core.optimal.inertial import inertial_on_mesh, solve_inertial_mesh
+    from omnisim.core.optimal.warmstart import straight
+
+    problem = OptimalProblem.of(OMNI3, [0, 0, 0], [0, 0, 1.2], U_MAX, accel_max=A_MAX)
+    sol = solve_inertial_mesh(problem, inertial_on_mesh(problem, straight(problem), 20), smooth_within=1.0)
+    assert not sol.success and sol.status != ""
+
+
 @pytest.mark.parametrize(
     "kwargs, match",
     [

@@ -58,7 +58,10 @@ class OptimalProblem:
         clearance: the smallest allowed side-circle distance c^j [m], >= 0 (0: the paper's c^j ≥ 0).
         model: ``rigid`` or ``paper`` (see the module docstring).
         accel_max: bound on every rim acceleration |du_i/dt| [m/s²], > 0; None (default): no bound, the problem
-            and its results exactly as without the field.
+            and its results exactly as without the field. The built-in omni3's rims reach 2.467 m/s² in a pure
+            translation by its torque limit (2.44 measured, ``omnisim.physics.capability``), more when it also
+            spins: a model of the platform, which ``dynamics`` is exactly. Paper simulation 1 at 2.44 m/s²:
+            T*_a = 1.423 s against T* = 0.807 s.
         dynamics: the torque-limited rigid-body model (``rigid`` wheels only; not with ``accel_max``); None: none.
         goal_tolerance: (position [m], heading [rad]), both > 0: end within them at a speed that can still stop
             inside (needs ``dynamics``); None: at rest exactly at the goal.
