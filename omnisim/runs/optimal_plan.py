@@ -15,6 +15,7 @@ each mode's time to the goal to T*, and the chosen obstacle sides for ``metrics.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -56,8 +57,19 @@ def tracks_optimal(scenario: Scenario) -> bool:
     return ctl.loop == "reference" and ctl.reference == "optimal"
 
 
-def problem_of(scenario: Scenario, u_scale: float = 1.0, model: str = DEFAULT_MODEL) -> Any:
+def problem_of(
+    scenario: Scenario,
+    u_scale: float = 1.0,
+    model: str = DEFAULT_MODEL,
+    accel: float | None = None,
+    dynamics: bool = False,
+    to_tolerance: bool = False,
+) -> Any:
     """The :class:`~omnisim.core.optimal.OptimalProblem` of a scenario with the bound ``u_scale``·u_max [m/s].
+
+    ``accel`` [m/s²] also bounds the rim accelerations; ``dynamics`` takes the torque-limited rigid body of the
+    scenario's platform (read from its compiled model, physics overrides included); ``to_tolerance`` (with it) ends
+    within the scenario's goal tolerance, able to stop inside it (a lower bound on the time to the goal).
 
     Raises:
         ScenarioError: a task with nothing to solve (start and goal coincide), naming the file.
@@ -65,12 +77,31 @@ def problem_of(scenario: Scenario, u_scale: float = 1.0, model: str = DEFAULT_MO
     from omnisim.core.optimal import OptimalProblem
 
     sc = scenario
+    rigid = platform_dynamics(sc) if dynamics else None
+    goal_tol = (sc.spec.tolerance.position, sc.spec.tolerance.heading) if to_tolerance else None
     try:
         return OptimalProblem.of(
-            sc.geometry, sc.start, sc.goal, u_scale * sc.spec.controller.u_max, sc.obstacles, model=model
+            sc.geometry,
+            sc.start,
+            sc.goal,
+            u_scale * sc.spec.controller.u_max,
+            sc.obstacles,
+            model=model,
+            accel_max=accel,
+            dynamics=rigid,
+            goal_tolerance=goal_tol,
         )
     except ParameterError as exc:
         raise ScenarioError(f"{sc.where}: key 'goal': no time-optimal plan: {exc}") from None
+
+
+def platform_dynamics(scenario: Scenario) -> Any:
+    """The torque-limited rigid-body model (:class:`~omnisim.core.dynamics.RigidDynamics`) of the scenario's
+    physical platform (its physics overrides included)."""
+    from omnisim.physics.capability import platform_dynamics as read
+    from omnisim.runs.build import physics_world
+
+    return read(physics_world(scenario))
 
 
 def _twin_start(scenario: Scenario, problem: Any, u_scale: float, trace: Trace | None) -> tuple[Any, float | None]:
@@ -92,26 +123,39 @@ def solve_scenario(
     model: str = DEFAULT_MODEL,
     u_scale: float = 1.0,
     twin_trace: Trace | None = None,
+    accel: float | None = None,
+    dynamics: bool = False,
+    to_tolerance: bool = False,
 ) -> dict[str, Any]:
     """T* of one loaded scenario under the bound ``u_scale``·u_max: the JSON object of ``omnisim optimal --json``
-    plus the plan's columns under ``trajectory`` (t [s], q [m, m, rad], u [m/s], twist [m/s, m/s, rad/s]).
+    plus the plan's columns under ``trajectory`` (t [s], q [m, m, rad], u [m/s], twist [m/s, m/s, rad/s]; with
+    inertia also ``node_twist``, ``accelerations`` [m/s²] and ``forces`` [N] where the solve has them).
 
     ``twin_trace``: the twin at that bound, if already run (it is run otherwise, unless ``twin`` is False).
+    ``accel``, ``dynamics``, ``to_tolerance``: the problem with inertia (see :func:`problem_of`).
     """
     from omnisim.core.optimal import time_optimal
     from omnisim.core.optimal.bounds import time_bounds
 
     started = time.perf_counter()
-    problem = problem_of(scenario, u_scale, model)
+    problem = problem_of(scenario, u_scale, model, accel=accel, dynamics=dynamics, to_tolerance=to_tolerance)
     starts, twin_time = [], None
     if twin:
         warm, twin_time = _twin_start(scenario, problem, u_scale, twin_trace)
         starts.append(warm)
     result = time_optimal(problem, starts, tolerance=tolerance)
     lower, upper = time_bounds(problem)
-    doc = {"scenario": scenario.name, "model": model, **result.to_dict(), "lower_bound": lower}
-    if not problem.obstacles:
+    doc = {"scenario": scenario.name, "model": model, **result.to_dict()}
+    if problem.goal_tolerance is None:  # the bounds of the motions without inertia: the lower one still holds
+        doc["lower_bound"] = lower
+    if not problem.obstacles and not problem.inertial:
         doc["upper_bound"] = upper
+    if accel is not None:
+        doc["accel_max"] = accel
+    if problem.dynamics is not None:
+        doc["dynamics"] = dataclasses.asdict(problem.dynamics)
+    if problem.goal_tolerance is not None:
+        doc["goal_tolerance"] = list(problem.goal_tolerance)
     doc["twin_time_to_goal"] = twin_time
     doc["twin_ratio"] = twin_time / result.time if twin_time is not None and result.success else None
     doc["wall_time"] = round(time.perf_counter() - started, 3)
@@ -121,6 +165,9 @@ def solve_scenario(
         "u": result.u.tolist(),
         "twist": result.twist.tolist(),
     }
+    for name in ("node_twist", "accelerations", "forces"):
+        if getattr(result, name) is not None:
+            doc["trajectory"][name] = getattr(result, name).tolist()
     return doc
 
 
