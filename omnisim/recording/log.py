@@ -293,16 +293,9 @@ def _log_platform(rec: Any, data: RecordingData, base: str, tr: Trace) -> None:
     for part in data.platform.parts:
         where = base if part.parent is None else f"{base}/{part.name}"
         for batch in part.primitives:
-            if batch.kind == "box":
-                arch = rr.Boxes3D(
-                    half_sizes=batch.sizes,
-                    centers=batch.centers,
-                    quaternions=batch.quaternions,
-                    colors=batch.colors,
-                    fill_mode="solid",
-                )
-            elif batch.kind == "ellipsoid":
-                arch = rr.Ellipsoids3D(
+            if batch.kind in ("box", "ellipsoid"):  # the same fields: half sizes along the part's axes
+                kind = rr.Boxes3D if batch.kind == "box" else rr.Ellipsoids3D
+                arch = kind(
                     half_sizes=batch.sizes,
                     centers=batch.centers,
                     quaternions=batch.quaternions,

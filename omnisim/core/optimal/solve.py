@@ -18,6 +18,7 @@ import time as _time
 from collections.abc import Sequence
 from dataclasses import replace
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 
@@ -218,19 +219,38 @@ def _assemble(
         switches=int(sum(changes)),
         sign_changes=changes,
         balkcom=balkcom_consistent(segs, geometry),
-        sides=best.sides,
-        classes=tuple(c for c, _ in classes),
-        status=best.status,
-        success=True,
-        converged=best.converged,
-        tolerance=tolerance,
-        replay_error=(float(math.hypot(end[0], end[1])), float(abs(end[2]))),
-        min_clearance=clearance,
-        clearance_margin=margin,
-        starts=n_starts,
-        failed_starts=failed,
-        wall_time=_time.perf_counter() - started,
+        **_solved(best, classes, tolerance, n_starts, failed, started, margin, end, clearance),
     )
+
+
+def _solved(
+    best: ClassResult,
+    classes: list[tuple[ClassResult, Any]],
+    tolerance: float,
+    n_starts: int,
+    failed: int,
+    started: float,
+    margin: float,
+    end: np.ndarray,
+    clearance: float | None,
+) -> dict[str, Any]:
+    """The fields of a solved :class:`OptimalResult` that do not depend on the problem's model: the best class and
+    every class solved, the solver's status, the replay error at the goal (|Δ(x, y)| [m], |Δθ| [rad]), the
+    clearance [m] and its margin, the starts and the wall time [s] since ``started``."""
+    return {
+        "sides": best.sides,
+        "classes": tuple(c for c, _ in classes),
+        "status": best.status,
+        "success": True,
+        "converged": best.converged,
+        "tolerance": tolerance,
+        "replay_error": (float(math.hypot(end[0], end[1])), float(abs(end[2]))),
+        "min_clearance": clearance,
+        "clearance_margin": margin,
+        "starts": n_starts,
+        "failed_starts": failed,
+        "wall_time": _time.perf_counter() - started,
+    }
 
 
 def _inertial_result(
@@ -271,18 +291,7 @@ def _inertial_result(
         switches=int(sum(changes)),
         sign_changes=changes,
         balkcom=None,
-        sides=best.sides,
-        classes=tuple(c for c, _ in classes),
-        status=best.status,
-        success=True,
-        converged=best.converged,
-        tolerance=tolerance,
-        replay_error=(float(math.hypot(end[0], end[1])), float(abs(end[2]))),
-        min_clearance=clearance,
-        clearance_margin=margin,
-        starts=n_starts,
-        failed_starts=failed,
-        wall_time=_time.perf_counter() - started,
+        **_solved(best, classes, tolerance, n_starts, failed, started, margin, end, clearance),
         node_twist=nodes[:, 3:] @ lmap.T,
         accelerations=np.diff(rims, axis=0) / h,
         forces=sol.controls if problem.dynamics is not None else None,
