@@ -40,20 +40,21 @@ _KINEMATIC_ID = "omnisim/OmniNavKinematic-v0"
 
 
 def _register(registration: ModuleType) -> None:
-    """Register ``omnisim/OmniNav-v0`` by entry-point string (mujoco is not imported).
+    """Register ``omnisim/OmniNav-v0`` and ``omnisim/OmniNavKinematic-v0`` by entry-point string (mujoco is not
+    imported).
 
-    The entry point (:func:`omnisim.gym.registration.create`) wraps each environment in a ``TimeLimit`` of its own
-    step limit, duration × control rate (500 at the defaults, 2500 for paper 4's 25 s at 100 Hz), so that
-    ``gymnasium.make`` with ``scenario=`` or ``control_rate=`` is not cut short by a fixed registered limit.
+    The entry points (:func:`omnisim.gym.registration.create` and ``create_kinematic``) wrap each environment in a
+    ``TimeLimit`` of its own step limit, duration × control rate (500 at the defaults, 2500 for paper 4's 25 s at
+    100 Hz), so that ``gymnasium.make`` with ``scenario=`` or ``control_rate=`` is not cut short by a fixed
+    registered limit; the kinematic id's vector env truncates at the same limit itself.
     """
     if _ENV_ID not in registration.registry:
         registration.register(id=_ENV_ID, entry_point="omnisim.gym.registration:create")
     if _KINEMATIC_ID not in registration.registry:  # its task on the ideal kinematic model, also a native vector env
         registration.register(
             id=_KINEMATIC_ID,
-            entry_point="omnisim.gym.kinematic_env:OmniNavKinematicEnv",
+            entry_point="omnisim.gym.registration:create_kinematic",
             vector_entry_point="omnisim.gym.kinematic_env:OmniNavKinematicVectorEnv",
-            max_episode_steps=500,
         )
 
 

@@ -81,6 +81,48 @@ def test_an_env_from_a_config_is_the_env_from_keywords() -> None:
         OmniNavEnv(config=EnvConfig(), n_obstacles=1)
 
 
+UNPACKED = {  # attribute of every OmniNav env -> the config's value it must be
+    "config": lambda c: c,
+    "scenario": lambda c: c.scenario,
+    "task_distribution": lambda c: c.tasks if isinstance(c.tasks, TaskDistribution) else None,
+    "vehicle": lambda c: c.vehicle,
+    "reward_weights": lambda c: c.reward,
+    "success_criteria": lambda c: c.success,
+    "u_max": lambda c: c.u_max,
+    "gains": lambda c: c.gains,
+    "epsilon": lambda c: c.epsilon,
+    "control_rate": lambda c: c.control_rate,
+    "timestep": lambda c: c.timestep,
+    "duration": lambda c: c.duration,
+    "frame_skip": lambda c: c.frame_skip,
+    "dt": lambda c: c.dt,
+    "max_steps": lambda c: c.max_steps,
+    "sensor_range": lambda c: c.sensor_range,
+    "penalty": lambda c: c.penalty,
+}
+
+
+@pytest.mark.parametrize(
+    "config",
+    [EnvConfig.build(n_obstacles=2, epsilon=1.5, duration=4.0), EnvConfig.build(PAPER / "5-one-obstacle.yaml")],
+)
+def test_both_envs_unpack_a_config_into_the_same_attributes(config: EnvConfig) -> None:
+    from omnisim.gym.kinematic_env import OmniNavKinematicEnv, OmniNavKinematicVectorEnv
+
+    for env in (
+        OmniNavEnv(config=config),
+        OmniNavKinematicEnv(config=config),
+        OmniNavKinematicVectorEnv(2, config=config),
+    ):
+        for name, value in UNPACKED.items():
+            assert getattr(env, name) == value(config), (type(env).__name__, name)
+        with pytest.raises(TypeError, match="not both"):
+            type(env)(config=config, n_obstacles=1)
+        with pytest.raises(ParameterError, match=r"unknown keyword argument 'n_obstacle'.*did you mean 'n_obstacles'"):
+            type(env)(n_obstacle=1)
+        env.close()
+
+
 def test_a_fixed_task_without_a_scenario() -> None:
     task = Task((0.0, 0.0, 0.0), (3.0, 1.0, 0.5))
     env = OmniNavEnv(config=EnvConfig(tasks=task))

@@ -1,8 +1,9 @@
-"""The registered id: however the environment is made, its episode lasts its own duration × control rate.
+"""The registered ids: however the environment is made, its episode lasts its own duration × control rate.
 
 A fixed ``max_episode_steps`` in the registration cut paper simulation 4 (25 s at 100 Hz: 2500 steps) at 500
-steps, t = 5 s, and halved the episode at ``control_rate=50``; the entry point now applies each environment's own
-limit. The oracle is the task's duration and rate, read from the scenario file or the keywords.
+steps, t = 5 s, and halved the episode at ``control_rate=50``; the entry points now apply each environment's own
+limit, for OmniNav-v0 and OmniNavKinematic-v0 alike. The oracle is the task's duration and rate, read from the
+scenario file or the keywords.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import pytest
 import omnisim  # noqa: F401  (registration)
 from omnisim.gym.config import episode_steps
 from omnisim.gym.env import ENV_ID, OmniNavEnv, make_env
+from omnisim.gym.kinematic_env import KINEMATIC_ENV_ID, OmniNavKinematicEnv, make_kinematic_env
 from omnisim.gym.policies import LyapunovPolicy, ZeroPolicy
 from omnisim.runs.loading import load_scenario
 
@@ -104,3 +106,49 @@ def test_the_time_limit_is_recreated_from_the_spec():
     finally:
         env.close()
         again.close()
+
+
+def _time_limit(env: gym.Env) -> int:
+    """The ``max_episode_steps`` of the one TimeLimit wrapper in ``env``'s stack."""
+    limits = []
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, gym.wrappers.TimeLimit):
+            limits.append(env._max_episode_steps)
+        env = env.env
+    assert len(limits) == 1, limits
+    return limits[0]
+
+
+@pytest.mark.parametrize(
+    "keywords",
+    [{"scenario": "paper/4-cluttered"}, {"scenario": str(PAPER4), "control_rate": 50}, {"control_rate": 50}, {}],
+)
+def test_both_ids_give_the_same_time_limit_for_the_same_task_and_rate(keywords):
+    if "scenario" in keywords:  # the file's own duration and rate, unless the keywords replace them
+        spec = load_scenario(PAPER4).spec
+        duration, rate = spec.simulation.duration, keywords.get("control_rate", spec.controller.rate)
+    else:
+        duration, rate = 20.0, keywords.get("control_rate", 25.0)  # the environment's defaults
+    steps = episode_steps(duration, rate)
+    made = [gym.make(ENV_ID, **keywords), gym.make(KINEMATIC_ENV_ID, **keywords), make_kinematic_env(**keywords)]
+    try:
+        assert isinstance(made[0].unwrapped, OmniNavEnv) and isinstance(made[1].unwrapped, OmniNavKinematicEnv)
+        for env in made:
+            assert env.spec.max_episode_steps == _time_limit(env) == env.unwrapped.max_steps == steps
+    finally:
+        for env in made:
+            env.close()
+    vec = gym.make_vec(KINEMATIC_ENV_ID, num_envs=2, vectorization_mode="vector_entry_point", **keywords)
+    assert vec.limit == steps
+    assert gym.spec(KINEMATIC_ENV_ID).max_episode_steps is None  # no fixed limit in the registration
+
+
+def test_the_kinematic_env_runs_paper_4_past_the_old_limit_and_stops_at_its_own():
+    env = gym.make(KINEMATIC_ENV_ID, scenario="paper/4-cluttered")
+    steps, term, trunc, info = _episode(env, LyapunovPolicy(env))
+    assert term and not trunc and info["is_success"] and not info["collided"], info
+    assert 500 < steps < 2500  # the fixed registration of 500 steps truncated it at t = 5 s
+    for keywords in ({"duration": 1.0}, {"duration": 1.0, "max_episode_steps": 1000}):
+        env = gym.make(KINEMATIC_ENV_ID, n_obstacles=0, **keywords)
+        n, term, trunc, info = _episode(env, ZeroPolicy(env))  # standing still: only the time limit ends it
+        assert (n, term, trunc) == (episode_steps(1.0, 25), False, True) and info["time"] == pytest.approx(1.0)

@@ -45,7 +45,7 @@ def kenv() -> gym.Env:
 
 def test_registration_and_make_forms() -> None:
     spec = gym.spec(KINEMATIC_ENV_ID)
-    assert spec.max_episode_steps == 500 and spec.vector_entry_point is not None
+    assert spec.max_episode_steps is None and spec.vector_entry_point is not None  # each env's own limit
     e = gym.make(KINEMATIC_ENV_ID)
     assert isinstance(e.unwrapped, OmniNavKinematicEnv) and e.spec.max_episode_steps == 500
     v = gym.make_vec(KINEMATIC_ENV_ID, num_envs=5, vectorization_mode="vector_entry_point")

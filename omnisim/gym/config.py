@@ -276,6 +276,42 @@ def check_keywords(keywords: Mapping[str, Any], also: Sequence[str] = ()) -> Non
             raise ParameterError(f"{_WHERE}: unknown keyword argument {key!r}{did_you_mean(key, known)}")
 
 
+def resolve_config(
+    owner: str, config: EnvConfig | None, keywords: Mapping[str, Any], also: Sequence[str] = ()
+) -> EnvConfig:
+    """The configuration of an environment made with ``config=`` or with keywords (checked by
+    :func:`check_keywords`, ``also`` the environment's own), not both.
+
+    Raises:
+        TypeError: both given (``owner`` names the environment). ParameterError: an unknown keyword.
+    """
+    if config is not None:
+        if keywords:
+            raise TypeError(f"{owner}: give config or keywords, not both (got {', '.join(sorted(keywords))})")
+        return config
+    check_keywords(keywords, also)
+    return EnvConfig.build(**keywords)
+
+
+def unpack_config(env: Any, cfg: EnvConfig) -> None:
+    """Set on ``env`` the attributes every OmniNav environment exposes from its configuration (what policies,
+    evaluations and the residual read): ``config``, ``scenario``, ``task_distribution`` (None for a fixed task),
+    ``vehicle``, ``reward_weights``, ``success_criteria``, ``u_max`` [m/s], ``gains``, ``epsilon`` [m],
+    ``control_rate`` [Hz], ``timestep`` [s], ``duration`` [s], ``frame_skip``, ``dt`` [s], ``max_steps``,
+    ``sensor_range`` [m] and ``penalty`` (None: law (7))."""
+    env.config = cfg
+    env.scenario = cfg.scenario
+    env.task_distribution = cfg.tasks if isinstance(cfg.tasks, TaskDistribution) else None
+    env.vehicle = cfg.vehicle
+    env.reward_weights = cfg.reward
+    env.success_criteria = cfg.success
+    env.u_max, env.gains, env.epsilon = cfg.u_max, cfg.gains, cfg.epsilon
+    env.control_rate, env.timestep, env.duration = cfg.control_rate, cfg.timestep, cfg.duration
+    env.frame_skip, env.dt, env.max_steps = cfg.frame_skip, cfg.dt, cfg.max_steps
+    env.sensor_range = cfg.sensor_range
+    env.penalty = cfg.penalty
+
+
 def load_scenario_named(scenario: str | Path) -> Scenario:
     """A scenario file, or a shipped scenario by name (``"paper/4-cluttered"``) where no such path exists."""
     from omnisim.runs.loading import load_scenario
@@ -290,4 +326,12 @@ def _load(scenario: str | Path | Scenario) -> Scenario:
     return scenario if isinstance(scenario, Scenario) else load_scenario_named(scenario)
 
 
-__all__ = ["EnvConfig", "check_keywords", "episode_steps", "load_scenario_named", "worst_penalty"]
+__all__ = [
+    "EnvConfig",
+    "check_keywords",
+    "episode_steps",
+    "load_scenario_named",
+    "resolve_config",
+    "unpack_config",
+    "worst_penalty",
+]

@@ -20,14 +20,13 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from omnisim.core.control import Penalty
 from omnisim.core.vehicle import VehicleGeometry
 from omnisim.errors import ControllerError, ParameterError, RenderError, ScenarioError
-from omnisim.gym.config import EnvConfig, check_keywords, load_scenario_named
+from omnisim.gym.config import EnvConfig, load_scenario_named, resolve_config, unpack_config
 from omnisim.gym.observation import ObservationBounds, ObservationLayout, Observer
 from omnisim.gym.rendering import RENDER_MODES, TaskRenderer
 from omnisim.gym.reward import is_success, potential, step_reward, zone_fraction
-from omnisim.gym.tasks import Task, TaskDistribution, draw_task, task_option
+from omnisim.gym.tasks import Task, draw_task, task_option
 from omnisim.physics.field import MujocoObstacleField
 from omnisim.physics.world import World
 from omnisim.runs.messages import short_repr
@@ -209,26 +208,9 @@ class OmniNavEnv(gym.Env):
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise RenderError(f"OmniNav: render_mode must be None or 'rgb_array', got {render_mode!r}")
-        if config is not None and keywords:
-            raise TypeError(f"OmniNav: give config or keywords, not both (got {', '.join(sorted(keywords))})")
-        if config is None:
-            check_keywords(keywords, ("render_mode", "config", "width", "height"))
-        cfg = config if config is not None else EnvConfig.build(**keywords)
-        #: The validated parameters this environment was built from.
-        self.config = cfg
+        cfg = resolve_config("OmniNav", config, keywords, ("render_mode", "config", "width", "height"))
+        unpack_config(self, cfg)  # config, task_distribution, u_max, gains, epsilon, rates, penalty, ...
         self.render_mode = render_mode
-        self.scenario = cfg.scenario
-        self.task_distribution = cfg.tasks if isinstance(cfg.tasks, TaskDistribution) else None
-        self.vehicle = cfg.vehicle
-        self.reward_weights = cfg.reward
-        self.success_criteria = cfg.success
-        self.u_max, self.gains, self.epsilon = cfg.u_max, cfg.gains, cfg.epsilon
-        self.control_rate, self.timestep, self.duration = cfg.control_rate, cfg.timestep, cfg.duration
-        self.frame_skip, self.dt, self.max_steps = cfg.frame_skip, cfg.dt, cfg.max_steps
-        #: How far the observation sees constraints [m]: ε by default, what law (11) uses.
-        self.sensor_range: float = cfg.sensor_range  # type: ignore[assignment]
-        #: The penalty of law (11) (None: a scenario without one, law (7)/(8)).
-        self.penalty: Penalty | None = cfg.penalty
         self.metadata = {**self.metadata, "render_fps": self.control_rate}
 
         obstacles = cfg.world_obstacles

@@ -42,10 +42,10 @@ from gymnasium.vector.utils import batch_space
 
 from omnisim.core.vehicle import VehicleGeometry
 from omnisim.errors import ParameterError, RenderError
-from omnisim.gym.config import EnvConfig
+from omnisim.gym.config import EnvConfig, resolve_config, unpack_config
 from omnisim.gym.kinematic import INFO_KEYS, REWARD_KEYS, KinematicBatch
 from omnisim.gym.randomisation import Randomisation
-from omnisim.gym.tasks import Task, TaskDistribution, draw_task
+from omnisim.gym.tasks import Task, draw_task
 
 KINEMATIC_ENV_ID = "omnisim/OmniNavKinematic-v0"
 
@@ -66,20 +66,8 @@ class _Kinematic:
     """What both forms share: the configuration, the batch and the attributes policies and evaluations read."""
 
     def _setup(self, n: int, config: EnvConfig | None, randomisation: Any, keywords: dict[str, Any]) -> None:
-        if config is not None and keywords:
-            raise TypeError(f"OmniNavKinematic: give config or keywords, not both (got {', '.join(sorted(keywords))})")
-        cfg = config if config is not None else EnvConfig.build(**keywords)
-        self.config = cfg
-        self.scenario = cfg.scenario
-        self.task_distribution = cfg.tasks if isinstance(cfg.tasks, TaskDistribution) else None
-        self.vehicle = cfg.vehicle
-        self.reward_weights = cfg.reward
-        self.success_criteria = cfg.success
-        self.u_max, self.gains, self.epsilon = cfg.u_max, cfg.gains, cfg.epsilon
-        self.control_rate, self.timestep, self.duration = cfg.control_rate, cfg.timestep, cfg.duration
-        self.frame_skip, self.dt, self.max_steps = cfg.frame_skip, cfg.dt, cfg.max_steps
-        self.sensor_range: float = cfg.sensor_range  # type: ignore[assignment]
-        self.penalty = cfg.penalty
+        cfg = resolve_config("OmniNavKinematic", config, keywords)
+        unpack_config(self, cfg)  # config, task_distribution, u_max, gains, epsilon, rates, penalty, ...
         self.geometry = vehicle_geometry(cfg.vehicle)
         self.batch = KinematicBatch(cfg, self.geometry, n, Randomisation.of(randomisation))
         self.randomisation = self.batch.randomisation
@@ -182,7 +170,7 @@ class OmniNavKinematicVectorEnv(_Kinematic, VectorEnv):
             that environment, its action ignored, reward 0), ``SAME_STEP`` (reset within the ending step; the
             last observation and info are in ``info["final_obs"]`` and ``info["final_info"]``) or ``DISABLED``
             (``reset(options={"reset_mask": mask})`` resets some).
-        max_episode_steps: truncation (the registration's 500; ``make_kinematic_vec`` gives the task's).
+        max_episode_steps: truncation, at most the task's duration × control rate (None: that).
         config, randomisation, keywords: as :class:`OmniNavKinematicEnv`.
 
     ``info`` holds every key of OmniNav-v0 as an array of N with its ``_key`` mask; at reset also ``task`` (an
@@ -334,12 +322,12 @@ def _masked(info: dict[str, Any], rows: np.ndarray, n: int, keys: tuple[str, ...
 
 
 def make_kinematic_env(scenario: str | Path | None = None, **kwargs: Any) -> gym.Env:
-    """``gymnasium.make(KINEMATIC_ENV_ID, ...)`` with ``max_episode_steps`` = the task's duration × control rate
-    (as :func:`omnisim.gym.env.make_env`)."""
+    """``gymnasium.make(KINEMATIC_ENV_ID, ...)``: its step limit is the task's duration × control rate (applied by
+    the registered entry point, as for :func:`omnisim.gym.env.make_env`)."""
     import omnisim  # noqa: F401  (registration)
 
     config = _config(scenario, kwargs)
-    return gym.make(KINEMATIC_ENV_ID, max_episode_steps=config.max_steps, config=config, **kwargs)
+    return gym.make(KINEMATIC_ENV_ID, config=config, **kwargs)
 
 
 def make_kinematic_vec(num_envs: int, scenario: str | Path | None = None, **kwargs: Any) -> VectorEnv:
