@@ -145,7 +145,10 @@ def test_a_learned_policy_sees_the_environments_observation(tmp_path):
 
     scenario = PAPER / "5-one-obstacle.yaml"
     env = make_env(scenario)
+    from stable_baselines3.common.logger import Logger
+
     model = sb3.PPO("MlpPolicy", env, n_steps=32, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default makes a SB3-<date> folder in /tmp
     model.learn(32)
     path = tmp_path / "policy.zip"
     model.save(path)
