@@ -126,3 +126,49 @@ def test_cli_eval_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["eval", "--episodes", "0"]) == 2
     assert main(["eval", "--scenario", "/nonexistent.yaml"]) == 2
     assert "no such scenario file" in capsys.readouterr().err
+
+
+def test_one_env_gives_todays_table_and_document(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    base = ["eval", "--policy", "zero", "--policy", "lyapunov", "--episodes", "1", "--seed", "3"]
+    assert main([*base, "--out", str(tmp_path / "a.json")]) == 0
+    plain = capsys.readouterr().out
+    assert main([*base, "--env", "physics", "--out", str(tmp_path / "b.json")]) == 0
+    named = capsys.readouterr().out
+    assert named.replace("b.json", "a.json") == plain and "reality gap" not in plain
+    a, b = (json.loads((tmp_path / f"{x}.json").read_text()) for x in "ab")
+    assert {k: v for k, v in a.items() if k != "wall_time"} == {k: v for k, v in b.items() if k != "wall_time"}
+    assert set(a) == {"schema", "env", "seeds", "wall_time", "summary", "episodes"}
+    assert main([*base, "--env", "kinematic", "--json"]) == 0
+    kin = json.loads(capsys.readouterr().out)
+    assert set(kin) == set(a) and kin["env"]["id"] == "omnisim/OmniNavKinematic-v0"
+
+
+def test_both_envs_give_the_reality_gap(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["eval", "--policy", "zero", "--policy", "lyapunov", "--env", "kinematic", "--env", "physics"]
+    out = tmp_path / "gap.json"
+    assert main([*argv, "--episodes", "2", "--seed", "0", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "kinematic (omnisim/OmniNavKinematic-v0)" in text and "physics (omnisim/OmniNav-v0)" in text
+    gap_rows = text.split("reality gap\n", 1)[1].splitlines()[:-1]  # the last line: "wrote PATH"
+    assert gap_rows[0].split()[:3] == ["policy", "kin", "success"] and gap_rows[-1].startswith("drop:")
+    doc = json.loads(out.read_text())
+    assert set(doc) == {"schema", "seeds", "envs", "reality_gap"} and list(doc["envs"]) == ["kinematic", "physics"]
+    for name, row in doc["reality_gap"].items():
+        for kind in ("kinematic", "physics"):
+            s = doc["envs"][kind]["summary"][name]
+            assert row[kind] == {"success": s["success_rate"], "collided": s["collision_rate"]}
+        assert row["drop"] == row["kinematic"]["success"] - row["physics"]["success"]
+        line = next(r for r in gap_rows if r.startswith(name))
+        assert line.split()[-1] == f"{100.0 * row['drop']:+.1f}"
+    # standing still fails alike on both models (stuck at the start): no gap
+    none = {"success": 0.0, "collided": 0.0}
+    assert doc["reality_gap"]["zero"] == {"kinematic": none, "physics": none, "drop": 0.0}
+
+
+def test_cli_eval_bad_env(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "x.json"
+    assert main(["eval", "--env", "mujoco", "--episodes", "1", "--out", str(out)]) == 2
+    assert main(["eval", "--env", "kinematic", "--env", "kinematic", "--episodes", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "--env mujoco: unknown environment" in err[0] and "each environment once" in err[1]
+    assert not out.exists()
