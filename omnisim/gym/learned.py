@@ -17,15 +17,15 @@ A zip without ``omnisim.json`` is a plain SB3 model and is loaded as before.
 
 from __future__ import annotations
 
+import io
 import json
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from omnisim.atomic import atomic_write
 from omnisim.errors import OmnisimError
 from omnisim.gym.residual import BatchLaw, check_scale, residual_action
 
@@ -60,6 +60,32 @@ def _plain(key: str, value: Any, model: Any) -> Any:
     return {"omnisim": "supplied at load"}
 
 
+def model_bytes(model: Any, meta: dict[str, Any]) -> bytes:
+    """The zip of ``model`` with no pickled entry and ``meta`` as ``omnisim.json``, built in memory.
+
+    Raises:
+        OmnisimError: an entry SB3 would pickle that :func:`load_model` cannot supply.
+    """
+    raw = io.BytesIO()
+    model.save(raw, exclude=list(TRANSIENT))
+    raw.seek(0)
+    with zipfile.ZipFile(raw) as src:
+        data = json.loads(src.read("data"))
+        for key, value in list(data.items()):
+            if isinstance(value, dict) and ":serialized:" in value:
+                if key not in SUPPLIED:
+                    raise OmnisimError(f"SB3 would pickle {key!r}, which the loader cannot supply")
+                data[key] = _plain(key, value, model)
+        entries = {name: src.read(name) for name in src.namelist() if name != "data"}
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w", compression=zipfile.ZIP_DEFLATED) as dst:
+        dst.writestr("data", json.dumps(data, indent=2))
+        for name, blob in entries.items():
+            dst.writestr(name, blob)
+        dst.writestr(META, json.dumps({"format": FORMAT, **meta}, indent=2))
+    return out.getvalue()
+
+
 def save_model(model: Any, path: str | Path, meta: dict[str, Any]) -> Path:
     """Save ``model`` to ``path`` (.zip) with no pickled entry and ``meta`` as ``omnisim.json``, atomically.
 
@@ -67,31 +93,8 @@ def save_model(model: Any, path: str | Path, meta: dict[str, Any]) -> Path:
         OmnisimError: an entry SB3 would pickle that :func:`load_model` cannot supply (nothing is written).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(suffix=".zip", dir=path.parent, prefix=f".{path.stem}.")
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
-        model.save(str(tmp), exclude=list(TRANSIENT))
-        with zipfile.ZipFile(tmp) as src:
-            data = json.loads(src.read("data"))
-            for key, value in list(data.items()):
-                if isinstance(value, dict) and ":serialized:" in value:
-                    if key not in SUPPLIED:
-                        raise OmnisimError(f"{path}: SB3 would pickle {key!r}, which the loader cannot supply")
-                    data[key] = _plain(key, value, model)
-            entries = {name: src.read(name) for name in src.namelist() if name != "data"}
-        doc = {"format": FORMAT, **meta}
-        final = Path(f"{tmp}.final")
-        with zipfile.ZipFile(final, "w", compression=zipfile.ZIP_DEFLATED) as dst:
-            dst.writestr("data", json.dumps(data, indent=2))
-            for name, blob in entries.items():
-                dst.writestr(name, blob)
-            dst.writestr(META, json.dumps(doc, indent=2))
-        os.replace(final, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-        Path(f"{tmp}.final").unlink(missing_ok=True)
+    blob = model_bytes(model, meta)
+    atomic_write(path, lambda tmp: tmp.write_bytes(blob))
     return path
 
 
@@ -197,4 +200,4 @@ def normalization_of(vec_normalize: Any) -> dict[str, Any] | None:
     }
 
 
-__all__ = ["META", "ModelIO", "load_model", "normalization_of", "read_metadata", "save_model"]
+__all__ = ["META", "ModelIO", "load_model", "model_bytes", "normalization_of", "read_metadata", "save_model"]
