@@ -353,3 +353,27 @@ def test_the_shipped_policy_has_no_pickles_acts_within_bounds_and_records_its_co
         obs, _, term, trunc, _ = env.step(action)
         if term or trunc:
             break
+
+
+def test_a_model_with_metadata_that_cannot_be_saved_goes_to_the_temporary_folder(tmp_path: Path, monkeypatch) -> None:
+    sb3 = pytest.importorskip("stable_baselines3", reason="the learn extra (stable-baselines3) is not installed")
+    import errno
+    import tempfile
+
+    from omnisim.gym import training
+    from omnisim.gym.kinematic_env import make_kinematic_env
+    from omnisim.gym.learned import read_metadata
+
+    def full_disk(path, write):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    model = sb3.PPO("MlpPolicy", make_kinematic_env(n_obstacles=0), seed=0, device="cpu", n_steps=64, batch_size=64)
+    monkeypatch.setattr(training, "atomic_write", full_disk)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    with pytest.raises(OmnisimError) as caught:
+        training._save_model(model, tmp_path / "out" / "m.zip", {"residual": 1.0, "normalization": None})
+    message = str(caught.value)
+    assert "No space left on device" in message and "\n" not in message
+    saved = Path(message.rsplit(" saved to ", 1)[1])
+    assert saved.parent == tmp_path and read_metadata(saved) == {"format": 1, "residual": 1.0, "normalization": None}
+    assert not (tmp_path / "out").exists()
