@@ -45,7 +45,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 from omnisim.runs import build  # noqa: E402
 from omnisim.runs.loading import load_scenario  # noqa: E402
 from omnisim.runs.physics_loop import run_physics  # noqa: E402
-from omnisim.runs.runner import run_twin  # noqa: E402
+from omnisim.runs.twin_run import run_twin  # noqa: E402
 
 PAPER = ROOT / "scenarios" / "paper"
 ALL_SCENARIOS = sorted(PAPER.glob("*.yaml")) + sorted((ROOT / "scenarios" / "examples").glob("*.yaml"))

@@ -25,7 +25,8 @@ from omnisim.core.twin import simulate_twin
 from omnisim.errors import ScenarioError
 from omnisim.runs import build
 from omnisim.runs.loading import load_scenario
-from omnisim.runs.runner import run_scenario, run_twin
+from omnisim.runs.runner import run_scenario
+from omnisim.runs.twin_run import run_twin
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "scenarios" / "paper"

@@ -165,7 +165,7 @@ PAPER_CASES = {  # name: (model, gains); paper 3 in the twin's own model, with g
 @pytest.fixture(scope="module")
 def paper_runs():
     from omnisim.runs.loading import load_scenario
-    from omnisim.runs.runner import run_twin
+    from omnisim.runs.twin_run import run_twin
 
     out = {}
     for name, (model, gains) in PAPER_CASES.items():

@@ -18,7 +18,8 @@ from omnisim.core.twin import simulate_twin
 from omnisim.errors import OmnisimError, ParameterError, ScenarioError
 from omnisim.runs import build
 from omnisim.runs.loading import load_scenario, scenario_from_mapping
-from omnisim.runs.runner import run_scenario, run_twin
+from omnisim.runs.runner import run_scenario
+from omnisim.runs.twin_run import run_twin
 
 ROOT = Path(__file__).resolve().parents[1]
 LOCAL_MIN = ROOT / "scenarios" / "examples" / "local-minimum.yaml"

@@ -108,7 +108,7 @@ def _twin_start(scenario: Scenario, problem: Any, u_scale: float, trace: Trace |
     """The twin's path up to its time to the goal as a warm start, and that time [s] (None: never reached)."""
     from omnisim.core.metrics import Tolerance, time_to_goal
     from omnisim.core.optimal import from_trace
-    from omnisim.runs.runner import run_twin  # the runner imports this module
+    from omnisim.runs.twin_run import run_twin
 
     trace = run_twin(scenario, u_scale=u_scale) if trace is None else trace
     tol = scenario.spec.tolerance
