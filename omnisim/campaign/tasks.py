@@ -24,7 +24,8 @@ def task_scenarios(tasks: TasksSpec, where: str) -> list[dict[str, Any]]:
     Raises:
         CampaignError: a distribution the environment refuses (names ``tasks.distribution`` and its message).
     """
-    from omnisim.gym.env import OmniNavEnv, TaskDistribution, draw_task  # Gymnasium only where tasks are drawn
+    from omnisim.gym.env import OmniNavEnv  # Gymnasium only where tasks are drawn
+    from omnisim.gym.tasks import TaskDistribution, draw_task
 
     try:
         env = OmniNavEnv(task=TaskDistribution(**tasks.distribution))

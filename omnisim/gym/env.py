@@ -26,7 +26,7 @@ from omnisim.gym.config import EnvConfig, load_scenario_named, resolve_config, u
 from omnisim.gym.observation import ObservationBounds, ObservationLayout, Observer
 from omnisim.gym.rendering import RENDER_MODES, TaskRenderer
 from omnisim.gym.reward import is_success, potential, step_reward, zone_fraction
-from omnisim.gym.tasks import Task, TaskDistribution, draw_task, task_option  # noqa: F401  (TaskDistribution: imported from here)
+from omnisim.gym.tasks import Task, draw_task, task_option
 from omnisim.physics.field import MujocoObstacleField
 from omnisim.physics.world import World
 from omnisim.runs.messages import short_repr

@@ -246,24 +246,29 @@ class World:
         The unwrap assumes the heading turns by less than π between two calls (at 100 Hz: below 314 rad/s).
         """
         x, y, _, w, qx, qy, qz = self.root_qpos.tolist()
-        yaw = yaw_of((w, qx, qy, qz))
-        self._theta += wrap_angle(yaw - self._last_yaw)
-        self._last_yaw = yaw
-        return np.array((x, y, self._theta))
+        return np.array((x, y, self._unwrapped((w, qx, qy, qz))))
 
     def pose_rate(self) -> np.ndarray:
         """The world-frame pose rate (ẋ [m/s], ẏ [m/s], θ̇ [rad/s]) of the chassis (θ̇: world-z angular rate)."""
-        vx, vy, _, wx, wy, wz = self._root_qvel.tolist()
-        return np.array((vx, vy, yaw_rate(self.root_qpos[3:7].tolist(), (wx, wy, wz))))
+        return self._rate(self.root_qpos[3:7].tolist())
 
     def pose_and_rate(self) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`pose` and :meth:`pose_rate` of the same instant, read in one go (the physics loop's)."""
+        """:meth:`pose` and :meth:`pose_rate` of the same instant, the state read once (the physics loop's)."""
         x, y, _, w, qx, qy, qz = self.root_qpos.tolist()
-        vx, vy, _, wx, wy, wz = self._root_qvel.tolist()
-        yaw = yaw_of((w, qx, qy, qz))
+        quat = (w, qx, qy, qz)
+        return np.array((x, y, self._unwrapped(quat))), self._rate(quat)
+
+    def _unwrapped(self, quat: tuple[float, float, float, float]) -> float:
+        """The heading θ [rad] of the (w, x, y, z) orientation, unwrapped from the last call's."""
+        yaw = yaw_of(quat)
         self._theta += wrap_angle(yaw - self._last_yaw)
         self._last_yaw = yaw
-        return np.array((x, y, self._theta)), np.array((vx, vy, yaw_rate((w, qx, qy, qz), (wx, wy, wz))))
+        return self._theta
+
+    def _rate(self, quat: Sequence[float]) -> np.ndarray:
+        """The world-frame pose rate at orientation ``quat`` (w, x, y, z) from the root's velocities."""
+        vx, vy, _, wx, wy, wz = self._root_qvel.tolist()
+        return np.array((vx, vy, yaw_rate(quat, (wx, wy, wz))))
 
     def wheel_rates(self) -> np.ndarray:
         """The wheels' measured angular rates ω_i [rad/s] (a new array)."""
