@@ -85,6 +85,13 @@ def test_a_file_stem_that_is_not_a_folder_name_is_refused_as_the_name(tmp_path, 
     assert msg.startswith(repr(str(path)) if "\n" in stem else str(path))  # the file, its newline escaped
 
 
+@pytest.mark.parametrize("key", ["\n", "a\nb", "tab\there"])
+def test_a_key_with_a_control_character_is_named_escaped_on_one_line(tmp_path, key):
+    """Found by the fuzz test: an unknown key "\\n" split the message over two lines."""
+    path = write(tmp_path, {**BASE, "controller": {**BASE["controller"], key: 1}})
+    refused(path, str(path), f"key 'controller.{key!a}': unknown key")
+
+
 def test_the_name_key_rescues_an_awkward_stem_and_nothing_lands_outside_out(tmp_path):
     path = write(tmp_path, {**BASE, "name": "ok-1.2_x"}, "...yaml")
     assert load_scenario(path).name == "ok-1.2_x"

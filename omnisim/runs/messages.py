@@ -35,8 +35,13 @@ def did_you_mean(key: Any, known: Iterable[str]) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
-def file_label(path: object) -> str:
-    """A file name for a message: as it is, or quoted with escapes when it holds a control character (a newline
-    in a file name must not split the message's one line)."""
-    text = str(path)
+def printable(value: object) -> str:
+    """A name for a message (a file, a key): as it is, or quoted with escapes when it holds a control character
+    (a newline in a name must not split the message's one line)."""
+    text = str(value)
     return text if text.isprintable() else ascii(text)
+
+
+def file_label(path: object) -> str:
+    """A file name for a message (:func:`printable`)."""
+    return printable(path)

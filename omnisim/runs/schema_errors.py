@@ -13,7 +13,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from omnisim.runs.messages import did_you_mean, short_repr
+from omnisim.runs.messages import did_you_mean, printable, short_repr
 
 #: The most problems one message lists.
 MAX_PROBLEMS = 20
@@ -54,7 +54,7 @@ def _walk(root: type[BaseModel], loc: Sequence[Any], unknown_last: bool) -> tupl
 def _key(path: Sequence[Any]) -> str:
     out = ""
     for part in path:
-        out += f"[{part}]" if isinstance(part, int) else ("." if out else "") + str(part)
+        out += f"[{part}]" if isinstance(part, int) else ("." if out else "") + printable(part)
     return out or "(top level)"
 
 
