@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,9 @@ from omnisim.campaign.schema import load_campaign  # noqa: E402
 
 P4 = ROOT / "scenarios" / "paper" / "4-cluttered.yaml"
 ENV = os.environ | {"OMNISIM_NO_PROGRESS": "1", "PYTHONPATH": str(ROOT)}
+
+
+PARTS = ("seq", "local1", "local2", "ray", "kill")
 
 
 def campaign_file(folder: Path, cases: int, duration: float) -> Path:
@@ -105,18 +109,12 @@ def kill_mid_campaign(campaign: Path, out: Path, backend: str, n_cases: int) -> 
     }
 
 
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cases", type=int, default=1000)
-    parser.add_argument("--duration", type=float, default=1.0)
-    parser.add_argument("--parts", default="seq,local1,local2,ray,kill")
-    parser.add_argument("--json", type=Path, default=None)
-    args = parser.parse_args(argv)
-    parts = args.parts.split(",")
-    out: dict[str, Any] = {"cases": args.cases, "duration": args.duration, "load_before": os.getloadavg()}
+def measure(cases: int = 1000, duration: float = 1.0, parts: Sequence[str] = PARTS) -> dict[str, Any]:
+    """The wall times [s] of the ``parts`` asked for, and their ratios (see the module docstring)."""
+    out: dict[str, Any] = {"cases": cases, "duration": duration, "load_before": os.getloadavg()}
     with tempfile.TemporaryDirectory(prefix="omnisim-bench-campaign-") as tmp:
         folder = Path(tmp)
-        campaign = campaign_file(folder, args.cases, args.duration)
+        campaign = campaign_file(folder, cases, duration)
         if "seq" in parts:
             files = export_scenarios(campaign, folder / "scenarios")
             cmd = [sys.executable, "-m", "omnisim", "run", *map(str, files), "--no-record", "-j", "1"]
@@ -127,9 +125,9 @@ def main(argv: list[str]) -> int:
         if "ray" in parts:
             out["ray_j2_wall"] = timed(sweep(campaign, folder / "ray", 2, "--backend", "ray"))
         if "kill" in parts:
-            out["kill_local"] = kill_mid_campaign(campaign, folder / "kill-local", "local", args.cases)
+            out["kill_local"] = kill_mid_campaign(campaign, folder / "kill-local", "local", cases)
             if "ray" in parts:
-                out["kill_ray"] = kill_mid_campaign(campaign, folder / "kill-ray", "ray", args.cases)
+                out["kill_ray"] = kill_mid_campaign(campaign, folder / "kill-ray", "ray", cases)
     seq = out.get("sequential_wall")
     for jobs in (1, 2):
         if seq and f"local_j{jobs}_wall" in out:
@@ -137,7 +135,17 @@ def main(argv: list[str]) -> int:
     if "ray_j2_wall" in out and "local_j2_wall" in out:
         out["ray_over_local_j2"] = out["ray_j2_wall"] / out["local_j2_wall"]
     out["load_after"] = os.getloadavg()
-    text = json.dumps(out, indent=2)
+    return out
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=1000)
+    parser.add_argument("--duration", type=float, default=1.0)
+    parser.add_argument("--parts", default=",".join(PARTS))
+    parser.add_argument("--json", type=Path, default=None)
+    args = parser.parse_args(argv)
+    text = json.dumps(measure(args.cases, args.duration, args.parts.split(",")), indent=2)
     print(text)
     if args.json:
         args.json.write_text(text + "\n")

@@ -188,16 +188,11 @@ def optimal_times(runs: int) -> list[dict[str, Any]] | None:
 
 def campaign_throughput(cases: int = 200) -> dict[str, Any]:
     """``omnisim sweep -j 1`` against sequential ``omnisim run -j 1`` of the same cases (``bench_campaign.py``)."""
-    import bench_campaign
+    from bench_campaign import measure
 
-    with tempfile.TemporaryDirectory(prefix="omnisim-bench-campaign-") as tmp:
-        folder = Path(tmp)
-        campaign = bench_campaign.campaign_file(folder, cases, 1.0)
-        files = bench_campaign.export_scenarios(campaign, folder / "scenarios")
-        cmd = [sys.executable, "-m", "omnisim", "run", *map(str, files), "--no-record", "-j", "1"]
-        seq = bench_campaign.timed([*cmd, "--out", str(folder / "seq")])
-        sweep = bench_campaign.timed(bench_campaign.sweep(campaign, folder / "sweep", 1))
-    return {"cases": cases, "sequential_s": seq, "sweep_s": sweep, "per_worker": seq / sweep}
+    res = measure(cases, 1.0, ("seq", "local1"))
+    seq, sweep = res["sequential_wall"], res["local_j1_wall"]
+    return {"cases": cases, "sequential_s": seq, "sweep_s": sweep, "per_worker": res["per_worker_ratio_j1"]}
 
 
 def _rss_mb() -> float:
