@@ -165,12 +165,10 @@ def env_ratio(runs: int) -> dict[str, float] | None:
     return bench_env.measure(runs=runs)
 
 
-def kinematic_ratio(runs: int) -> dict[str, float] | None:
-    """OmniNavKinematic-v0 at N = 256 against OmniNav-v0 (``bench_kinematic_env.py``); None without gymnasium."""
-    try:
-        from bench_kinematic_env import measure
-    except ImportError:
-        return None
+def kinematic_ratio(runs: int) -> dict[str, float]:
+    """OmniNavKinematic-v0 at N = 256 against OmniNav-v0 (``bench_kinematic_env.py``)."""
+    from bench_kinematic_env import measure
+
     return measure(num_envs=256, steps=200, runs=runs)
 
 
