@@ -53,6 +53,10 @@ def _task(path: Path, document: Any, args: argparse.Namespace) -> tuple[Path, An
     the task has something to solve (start and goal apart: exit 2)."""
     from omnisim.runs.optimal_plan import problem_of, tracks_optimal
 
+    if "vehicles" in document:  # several vehicles: no time-optimal plan (their loop is the direct one)
+        if args.optimal:
+            raise OmnisimError(f"--optimal: {path}: T* is a single vehicle's bound; this scenario has vehicles")
+        return None
     if not args.optimal and document["controller"].get("reference") != "optimal":
         return None  # validated: a run that tracks the plan has the key in its file
     scenario = _scenario(path, document, args.loop)

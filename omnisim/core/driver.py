@@ -80,11 +80,18 @@ class ControllerDriver:
         return self._own
 
     def command(
-        self, k: int, q: np.ndarray, qdot: np.ndarray, constraints: Constraints | None, scan: Scan | None = None
+        self,
+        k: int,
+        q: np.ndarray,
+        qdot: np.ndarray,
+        constraints: Constraints | None,
+        scan: Scan | None = None,
+        others: tuple[Circle, ...] = (),
     ) -> tuple[np.ndarray, ControlOutput]:
         """The command for instant k (held until k + 1) at the measured pose q and rate q̇ (fresh arrays, made
         read-only), the constraints and the latest scan (None without a range scanner), and the law columns'
-        output.
+        output. ``others``: circles handed to the controller after the obstacles (the other vehicles of a fleet,
+        :mod:`omnisim.core.fleet`).
 
         Raises:
             ControllerFailure: the controller raised, or returned a wrong shape or a non-finite command.
@@ -92,6 +99,8 @@ class ControllerDriver:
         t = float(self.times[k])
         ctrl = self.controller
         circles = self.obstacles if self._track is None else self._track.circles_at(t)
+        if others:
+            circles = (*circles, *others)
         if self._own:  # the built-in laws do not write to their inputs
             u = ctrl(ControlInput(t, q, qdot, constraints, circles, scan))
             out = ctrl.output

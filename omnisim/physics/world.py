@@ -143,8 +143,6 @@ class World:
         if motion is not None and tuple(motion.circles) != self.obstacles:
             raise ParameterError("world: motion must be the ObstacleTrack of the world's obstacles")
         self.motion = motion if motion is not None and motion.moving else None
-        movers = set(self.motion.moving) if self.motion is not None else set()
-        start = self.motion.centers(0.0) if self.motion is not None else None
         self.q0 = _pose3(q0, "q0")
         timestep = finite("world", "timestep", timestep, positive=True, unit="s")
         self.epsilon = None if epsilon is None else finite("world", "epsilon", epsilon, positive=True, unit="m")
@@ -159,18 +157,7 @@ class World:
         chassis = spec.body("chassis")  # there: the platform is validated
         chassis.pos = [self.q0[0], self.q0[1], chassis.pos[2]]
         chassis.quat = yaw_quaternion_wxyz(self.q0[2])
-        # the obstacles share the floor's bit that every platform geom's conaffinity has (omnisim.physics.adapter)
-        obstacle_geom = {**_OBSTACLE_GEOM, "contype": BIT_OBSTACLE | p.adaptation.contact_bit}
-        for k, c in enumerate(self.obstacles, start=1):  # a static cylinder per obstacle and, with ε, its zone
-            if k - 1 in movers:  # a mocap body, at its place at t = 0
-                x0, y0 = start[k - 1].tolist()
-                body = spec.worldbody.add_body(name=f"obstacle{k}", pos=[x0, y0, 0.0], mocap=True)
-            else:
-                body = spec.worldbody.add_body(name=f"obstacle{k}", pos=[c.center[0], c.center[1], 0.0])
-            half = c.radius + OBSTACLE_EXTRA_HALF_HEIGHT
-            body.add_geom(name=f"obstacle{k}", size=[c.radius, half, 0.0], **obstacle_geom)
-            if self.epsilon is not None:
-                body.add_geom(name=f"obstacle{k}_zone", size=[c.radius + self.epsilon, 0.002, 0.0], **_ZONE_GEOM)
+        add_obstacles(spec, self.obstacles, self.epsilon, self.motion, p.adaptation.contact_bit)
         self.model: mujoco.MjModel = compile_spec(spec, p.paths)
         self.data = mujoco.MjData(self.model)
         self.geometry: VehicleGeometry = geometry_from_model(self.model, p.elements, p.name)
@@ -395,3 +382,31 @@ class World:
         qpos[self._qadr + 1] = q[1]
         qpos[self._qadr + 3 : self._qadr + 7] = yaw_quaternion_wxyz(q[2])
         return qpos
+
+
+def add_obstacles(
+    spec: mujoco.MjSpec,
+    obstacles: Sequence[Circle],
+    epsilon: float | None,
+    motion: ObstacleTrack | None,
+    contact_bits: int,
+) -> None:
+    """Add the obstacles to a scene spec: ``obstacle{k}`` (k from 1) a static body, or a mocap body at its place at
+    t = 0 when ``motion`` moves it, with its cylinder and, with ε [m], its visual zone ``obstacle{k}_zone``.
+
+    ``contact_bits``: the floor's bits that the platforms' geoms have in their conaffinity
+    (:mod:`omnisim.physics.adapter`), which the obstacles' contype gets too.
+    """
+    movers = set(motion.moving) if motion is not None else set()
+    start = motion.centers(0.0) if motion is not None else None
+    obstacle_geom = {**_OBSTACLE_GEOM, "contype": BIT_OBSTACLE | contact_bits}
+    for k, c in enumerate(obstacles, start=1):  # a static cylinder per obstacle and, with ε, its zone
+        if k - 1 in movers:  # a mocap body, at its place at t = 0
+            x0, y0 = start[k - 1].tolist()  # type: ignore[index]
+            body = spec.worldbody.add_body(name=f"obstacle{k}", pos=[x0, y0, 0.0], mocap=True)
+        else:
+            body = spec.worldbody.add_body(name=f"obstacle{k}", pos=[c.center[0], c.center[1], 0.0])
+        half = c.radius + OBSTACLE_EXTRA_HALF_HEIGHT
+        body.add_geom(name=f"obstacle{k}", size=[c.radius, half, 0.0], **obstacle_geom)
+        if epsilon is not None:
+            body.add_geom(name=f"obstacle{k}_zone", size=[c.radius + epsilon, 0.002, 0.0], **_ZONE_GEOM)

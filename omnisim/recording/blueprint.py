@@ -27,7 +27,7 @@ def value_range(*arrays: np.ndarray | None, margin: float = 0.06, include_zero: 
 
 def _plot_ranges(data: RecordingData) -> dict[str, tuple[float, float]]:
     """The y range of each time-series view (fixed, so that a view never shows a range fitted to part of the data)."""
-    traces = [t for t in (data.physics, data.twin) if t is not None]
+    traces = [t for v in (data.vehicles or (data,)) for t in (v.physics, v.twin) if t is not None]
     ranges = {
         "plots/e": value_range(*(t.e for t in traces), include_zero=True),
         "plots/u": value_range(*(t.u for t in traces), *([t.u_max, -t.u_max] for t in traces)),
@@ -91,14 +91,22 @@ def blueprint(data: RecordingData) -> Any:
     grid = rrb.LineGrid3D(visible=True, spacing=1.0, color=GRID_COLOR)
     modes = [m for m in MODES if data.trace(m) is not None]
     top_contents = ["$origin/obstacles", "$origin/zones", "$origin/goal/**", "$origin/floor"]
-    for m in modes:
-        top_contents += [f"$origin/{m}/path", f"$origin/{m}/snapshots", f"$origin/{m}/platform/outline"]
+    tags = [f"{v.name}/" for v in data.vehicles] if data.vehicles else [""]
+    for tag in tags:
+        if tag:
+            top_contents.append(f"$origin/{tag}goal/**")
+        for m in modes:
+            top_contents += [
+                f"$origin/{tag}{m}/path",
+                f"$origin/{tag}{m}/snapshots",
+                f"$origin/{tag}{m}/platform/outline",
+            ]
     if data.optimal is not None:
         top_contents += ["$origin/optimal/path", "$origin/optimal/platform/outline"]
     scene = rrb.Spatial3DView(
         name="Scene",
         origin="world",
-        contents=["+ $origin/**", *(f"- $origin/{m}/snapshots" for m in MODES)],
+        contents=["+ $origin/**", *(f"- $origin/{tag}{m}/snapshots" for tag in tags for m in MODES)],
         eye_controls=scene_eye,
         line_grid=grid,
         background=BACKGROUND,

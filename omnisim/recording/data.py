@@ -8,6 +8,7 @@ the run ran in, so that a recording neither imports MuJoCo nor compiles a model)
 
 from __future__ import annotations
 
+import dataclasses
 import uuid
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -67,6 +68,8 @@ class RecordingData:
             property; None: none is sent.
         motion_t, motion_centers: with moving obstacles, the instants (T,) [s] and every obstacle's centre then
             (T, K, 2) [m] (the longer trace's instants); None when every obstacle is static.
+        vehicles: with several vehicles, each vehicle's data (named as the vehicle), drawn under
+            ``world/<name>/...`` and ``plots/<kind>/<name>/...``; None for one vehicle.
     """
 
     name: str
@@ -86,6 +89,7 @@ class RecordingData:
     provenance: dict[str, str | None] | None = None
     motion_t: np.ndarray | None = None
     motion_centers: np.ndarray | None = None
+    vehicles: tuple[RecordingData, ...] | None = None
 
     @property
     def recording_name(self) -> str:
@@ -109,6 +113,16 @@ class RecordingData:
 
 def recording_data(result: RunResult, recording_id: str | None = None) -> RecordingData:
     """The data of a run's recording (a fresh recording id unless one is given); the platform's look from the run."""
+    data = _recording_data(result, recording_id)
+    if result.fleet:
+        members = tuple(_recording_data(m, data.recording_id, result) for m in result.fleet)
+        data = dataclasses.replace(data, vehicles=members)
+    return data
+
+
+def _recording_data(result: RunResult, recording_id: str | None, run: RunResult | None = None) -> RecordingData:
+    """One vehicle's data (``run``: the fleet's result, whose provenance and motion it shares)."""
+    run = run or result
     scenario = result.scenario
     obstacles = np.array([(c.center[0], c.center[1], c.radius) for c in scenario.obstacles], dtype=float).reshape(-1, 3)
     geometry = scenario.geometry
@@ -129,7 +143,7 @@ def recording_data(result: RunResult, recording_id: str | None = None) -> Record
         mode=result.mode,
         optimal=optimal,
         reference=result.reference,
-        provenance=result.metrics.get("provenance"),  # type: ignore[arg-type]
+        provenance=run.metrics.get("provenance"),  # type: ignore[arg-type]
         **_motion(result),
     )
 

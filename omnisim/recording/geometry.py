@@ -126,10 +126,14 @@ def scene_bounds(data: RecordingData) -> tuple[np.ndarray, np.ndarray]:
         if data.motion_centers is not None:  # where the moving ones go
             swept = data.motion_centers[np.isfinite(data.motion_centers).all(axis=2).all(axis=1)]
             pts += [(swept - radius[None]).reshape(-1, 2), (swept + radius[None]).reshape(-1, 2)]
-    for mode in MODES:
-        tr = data.trace(mode)
-        if tr is not None:
-            q = tr.q[np.isfinite(tr.q).all(axis=1), :2]
-            pts += [q - r, q + r]
+    for vehicle in data.vehicles or (data,):  # several vehicles: every one's start, goal and paths
+        rv = reach(vehicle.outline)
+        pts += [vehicle.start[None, :2] - rv, vehicle.start[None, :2] + rv]
+        pts += [vehicle.goal[None, :2] - rv, vehicle.goal[None, :2] + rv]
+        for mode in MODES:
+            tr = vehicle.trace(mode)
+            if tr is not None:
+                q = tr.q[np.isfinite(tr.q).all(axis=1), :2]
+                pts += [q - rv, q + rv]
     allp = np.vstack(pts)
     return allp.min(axis=0) - FLOOR_MARGIN, allp.max(axis=0) + FLOOR_MARGIN

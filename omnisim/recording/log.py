@@ -70,7 +70,6 @@ The file is written by :func:`log_recording`, in this process or in the writer p
 
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 from typing import Any
@@ -88,8 +87,6 @@ from omnisim.recording.geometry import (
     capsule_base,
     outline_loop,
     outlines_at,
-    reach,
-    scene_bounds,
     snapshot_stride,
     tracking_errors,
     trail_rows,
@@ -98,6 +95,7 @@ from omnisim.recording.geometry import (
 )
 from omnisim.recording.optimal import log_optimal
 from omnisim.recording.scans import log_scans
+from omnisim.recording.scene import log_goal, log_scene
 
 
 def log_recording(data: RecordingData, path: Path) -> None:
@@ -114,12 +112,15 @@ def log_recording(data: RecordingData, path: Path) -> None:
         rec.send_recording_name(data.recording_name)  # what the viewer's list of recordings shows
         if data.provenance:  # the recording's properties name what produced it (omnisim.provenance)
             rec.send_property("provenance", rr.AnyValues(**{k: v or "-" for k, v in data.provenance.items()}))
-        _log_scene(rec, data)
-        for mode in MODES:
-            tr = data.trace(mode)
-            if tr is not None:
-                _log_mode(rec, data, mode, tr)
-        _log_plots(rec, data)
+        log_scene(rec, data)
+        for vehicle in data.vehicles or (data,):  # several vehicles: each under its name
+            tag = f"{vehicle.name}/" if data.vehicles else ""
+            log_goal(rec, vehicle, f"world/{tag}goal")
+            for mode in MODES:
+                tr = vehicle.trace(mode)
+                if tr is not None:
+                    _log_mode(rec, vehicle, mode, tr, tag)
+            _log_plots(rec, vehicle, tag)
         log_optimal(rec, data)
         rec.flush()
     finally:
@@ -129,98 +130,11 @@ def log_recording(data: RecordingData, path: Path) -> None:
         os.fsync(fh.fileno())
 
 
-def _log_scene(rec: Any, data: RecordingData) -> None:
+def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace, tag: str = "") -> None:
+    """The moving scene of one mode: the platform, its paths and its active constraints (``tag``: ``<vehicle>/``)."""
     import rerun as rr
 
-    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    lo, hi = scene_bounds(data)
-    rec.log(
-        "world/floor",
-        rr.Boxes3D(
-            centers=[[(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, style.FLOOR_Z]],
-            half_sizes=[[(hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2, style.FLOOR_HALF_THICKNESS]],
-            colors=[style.FLOOR_COLOR],
-            fill_mode="solid",
-        ),
-        static=True,
-    )
-    if data.obstacles.size:
-        k = data.obstacles.shape[0]
-        moving = data.motion_centers is not None
-        centers = np.column_stack([data.obstacles[:, :2], np.full(k, style.OBSTACLE_HEIGHT / 2)])
-        cylinders = rr.Cylinders3D.from_fields if moving else rr.Cylinders3D  # moving: the centres over time below
-        rec.log(
-            "world/obstacles",
-            cylinders(
-                lengths=np.full(k, style.OBSTACLE_HEIGHT),
-                radii=data.obstacles[:, 2],
-                **({} if moving else {"centers": centers}),
-                colors=[style.OBSTACLE_COLOR],
-                fill_mode="solid",
-                labels=[f"obstacle{i + 1}" for i in range(k)],
-                show_labels=False,
-            ),
-            static=True,
-        )
-        if data.epsilon:
-            zone_centers = np.column_stack([data.obstacles[:, :2], np.full(k, style.ZONE_HEIGHT / 2)])
-            rec.log(
-                "world/zones",
-                cylinders(
-                    lengths=np.full(k, style.ZONE_HEIGHT),
-                    radii=data.obstacles[:, 2] + data.epsilon,
-                    **({} if moving else {"centers": zone_centers}),
-                    colors=[style.ZONE_COLOR],
-                    fill_mode="solid",
-                    labels=[f"obstacle{i + 1}_zone (ε = {data.epsilon:g} m)" for i in range(k)],
-                    show_labels=False,
-                ),
-                static=True,
-            )
-        if moving:
-            _log_motion(rec, data)
-    z_sides = data.platform.rest_height
-    goal_loop = outlines_at(data.outline, data.goal[None], z_sides)[0]
-    rec.log(
-        "world/goal",
-        rr.LineStrips3D([goal_loop], colors=[style.GOAL_COLOR], radii=style.GOAL_RADIUS, labels=["goal"]),
-        static=True,
-    )
-    heading = style.HEADING_LENGTH * reach(data.outline)
-    rec.log(
-        "world/goal/heading",
-        rr.Arrows3D(
-            origins=[[data.goal[0], data.goal[1], z_sides]],
-            vectors=[[heading * math.cos(data.goal[2]), heading * math.sin(data.goal[2]), 0.0]],
-            colors=[style.GOAL_COLOR],
-            radii=style.GOAL_RADIUS,
-        ),
-        static=True,
-    )
-
-
-def _log_motion(rec: Any, data: RecordingData) -> None:
-    """Moving obstacles: every obstacle's cylinder (and zone) centre at each instant."""
-    import rerun as rr
-
-    assert data.motion_t is not None and data.motion_centers is not None
-    t, xy = data.motion_t, data.motion_centers
-    n, k = xy.shape[0], xy.shape[1]
-    flat = xy.reshape(-1, 2)
-    for path, z in (("world/obstacles", style.OBSTACLE_HEIGHT / 2), ("world/zones", style.ZONE_HEIGHT / 2)):
-        if path == "world/zones" and not data.epsilon:
-            continue
-        centers = np.column_stack([flat, np.full(flat.shape[0], z)])
-        rec.send_columns(
-            path, indexes=time_index(t), columns=rr.Cylinders3D.columns(centers=centers).partition([k] * n)
-        )
-
-
-def _log_mode(rec: Any, data: RecordingData, mode: str, tr: Trace) -> None:
-    """The moving scene of one mode: the platform, its paths and its active constraints."""
-    import rerun as rr
-
-    base = f"world/{mode}"
+    base = f"world/{tag}{mode}"
     z_sides = data.platform.rest_height
     q = tr.q
     trans = np.column_stack([q[:, :2], np.full(tr.n_samples, z_sides)])
@@ -382,61 +296,68 @@ E_UNITS = ("m", "m", "rad")
 QDOT_UNITS = ("m/s", "m/s", "rad/s")
 
 
-def _log_plots(rec: Any, data: RecordingData) -> None:
-    """The paper's curves on the ``sim_time`` timeline; every line named by symbol, mode and unit."""
+def _log_plots(rec: Any, data: RecordingData, tag: str = "") -> None:
+    """The paper's curves on the ``sim_time`` timeline; every line named by symbol, mode and unit (``tag``:
+    ``<vehicle>/``, after the kind)."""
+    pre = f"{tag[:-1]}: " if tag else ""  # several vehicles: each line named by its vehicle too
     for mode in MODES:
         tr = data.trace(mode)
         if tr is None:
             continue
         width = style.SERIES_WIDTH[mode]
         color = [style.MODE_COLOR[mode]]
-        e_names = [series_name(f"e{i + 1}", mode, unit) for i, unit in enumerate(E_UNITS)]
-        send_series(rec, f"plots/e/{mode}", tr.t, tr.e, e_names, style.E_COLORS[mode], width)
+        e_names = [series_name(pre + f"e{i + 1}", mode, unit) for i, unit in enumerate(E_UNITS)]
+        send_series(rec, f"plots/e/{tag}{mode}", tr.t, tr.e, e_names, style.E_COLORS[mode], width)
         n = tr.u.shape[1]
-        u_names = [series_name(f"u{i + 1}", mode, "m/s") for i in range(n)]
-        send_series(rec, f"plots/u/{mode}", tr.t, tr.u, u_names, style.u_colors(n, mode), width)
-        send_series(rec, f"plots/V/{mode}", tr.t, tr.V, [series_name("V_c", mode, None)], color, width)
-        send_series(rec, f"plots/U/{mode}", tr.t, tr.U, [series_name("U", mode, None)], color, width)
-        send_series(rec, f"plots/n_active/{mode}", tr.t, tr.n_active, [series_name("N'", mode, None)], color, width)
+        u_names = [series_name(pre + f"u{i + 1}", mode, "m/s") for i in range(n)]
+        send_series(rec, f"plots/u/{tag}{mode}", tr.t, tr.u, u_names, style.u_colors(n, mode), width)
+        send_series(rec, f"plots/V/{tag}{mode}", tr.t, tr.V, [series_name(pre + "V_c", mode, None)], color, width)
+        send_series(rec, f"plots/U/{tag}{mode}", tr.t, tr.U, [series_name(pre + "U", mode, None)], color, width)
+        send_series(
+            rec, f"plots/n_active/{tag}{mode}", tr.t, tr.n_active, [series_name(pre + "N'", mode, None)], color, width
+        )
         if data.obstacles.size and np.isfinite(tr.clearance).any():
-            names = [series_name("clearance", mode, "m")]
-            send_series(rec, f"plots/clearance/{mode}", tr.t, tr.clearance, names, color, width)
+            names = [series_name(pre + "clearance", mode, "m")]
+            send_series(rec, f"plots/clearance/{tag}{mode}", tr.t, tr.clearance, names, color, width)
         diag = diagnostics(tr)
         if diag is not None:
             names, values = diag
             colors = style.u_colors(len(names), mode)
             send_series(
                 rec,
-                f"plots/diagnostics/{mode}",
+                f"plots/diagnostics/{tag}{mode}",
                 tr.t,
                 values,
-                [series_name(n, mode, None) for n in names],
+                [series_name(pre + n, mode, None) for n in names],
                 colors,
                 width,
             )
         if mode == "physics" and "velocity_error" in tr.extra:
             send_series(
                 rec,
-                "plots/velocity_error/physics",
+                f"plots/velocity_error/{tag}physics",
                 tr.t,
                 tr.extra["velocity_error"],
-                [series_name(f"{s} error", None, unit) for s, unit in zip(("ẋ", "ẏ", "θ̇"), QDOT_UNITS, strict=True)],
+                [
+                    series_name(pre + f"{s} error", None, unit)
+                    for s, unit in zip(("ẋ", "ẏ", "θ̇"), QDOT_UNITS, strict=True)
+                ],
                 style.E_COLORS["physics"],
                 style.VELOCITY_ERROR_WIDTH,
             )
     ref = data.physics if data.physics is not None else data.twin
     if ref is not None:
         limits = np.column_stack([np.full(ref.n_samples, ref.u_max), np.full(ref.n_samples, -ref.u_max)])
-        names = [series_name("+u_max", None, "m/s"), series_name("-u_max", None, "m/s")]
-        send_series(rec, "plots/u/limits", ref.t, limits, names, [style.LIMIT_COLOR] * 2, style.LIMIT_WIDTH)
+        names = [series_name(pre + "+u_max", None, "m/s"), series_name(pre + "-u_max", None, "m/s")]
+        send_series(rec, f"plots/u/{tag}limits", ref.t, limits, names, [style.LIMIT_COLOR] * 2, style.LIMIT_WIDTH)
     if data.physics is not None and data.tracked is not None:
         err = tracking_errors(data.physics, data.tracked)
         send_series(
             rec,
-            "plots/tracking",
+            f"plots/tracking{'/' + tag[:-1] if tag else ''}",
             data.physics.t[: err.shape[0]],
             err,
-            ["position error [m]", "heading error [rad]"],
+            [f"{pre}position error [m]", f"{pre}heading error [rad]"],
             list(style.TRACKING_COLORS),
             style.TRACKING_WIDTH,
         )

@@ -80,13 +80,17 @@ def scenario_from_mapping(data: Any, path: Path | None = None) -> Scenario:
     schema = data.get("schema", SCHEMA_VERSION)
     if type(schema) is not int or schema != SCHEMA_VERSION:  # neither true nor 1.0
         raise ScenarioError(f"{where}: key 'schema': only schema {SCHEMA_VERSION} is known, got {short_repr(schema)}")
+    if "vehicles" in data:  # several vehicles: one scenario each (omnisim.runs.fleet_scenario)
+        from omnisim.runs.fleet_scenario import fleet_from_mapping
+
+        return fleet_from_mapping(data, path)
     spec = parse_spec({k: v for k, v in data.items() if k != "schema"}, where)
-    scenario = Scenario(spec, path, _platform(spec.vehicle, path, where))
+    scenario = Scenario(spec, path, scenario_platform(spec.vehicle, path, where))
     check_controller(scenario)
     return scenario
 
 
-def _platform(vehicle: str, path: Path | None, where: str) -> Platform:
+def scenario_platform(vehicle: str, path: Path | None, where: str) -> Platform:
     """The scenario's platform: a built-in name, or a file path relative to the scenario's folder."""
     target = vehicle
     if vehicle not in BUILTIN_MODELS:

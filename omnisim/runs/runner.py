@@ -37,6 +37,8 @@ class RunResult:
             when none was asked for.
         reference: the time-optimal plan as the physics loop tracked it (sampled at the control instants), None
             unless it tracked one.
+        fleet: with several vehicles, each vehicle's result (its scenario, traces and its own metrics document), in
+            order; ``physics`` and ``kinematic`` are then the first vehicle's (:mod:`omnisim.runs.fleet_run`).
     """
 
     scenario: Scenario
@@ -48,12 +50,15 @@ class RunResult:
     model: Any = None
     optimal: OptimalPlans | None = None
     reference: Trace | None = None
+    fleet: list[RunResult] | None = None
 
 
 def _detached(scenario: Scenario, mode: str | None, optimal: OptimalPlans | bool) -> RunResult:
     """A run in an isolated child, its result without the scenario (the parent has it)."""
     result = run_scenario(scenario, mode, None, optimal)
     result.scenario = None  # type: ignore[assignment]
+    for member in result.fleet or ():
+        member.scenario = None  # type: ignore[assignment]
     return result
 
 
@@ -78,14 +83,22 @@ def run_scenario(
     from omnisim import isolation
     from omnisim.runs.build import is_user_code
 
-    law = scenario.spec.controller.law
+    members = getattr(scenario, "members", (scenario,))  # several vehicles: each one's scenario
+    laws = [m.spec.controller.law for m in members]
+    law = next((lw for lw in laws if is_user_code(lw)), laws[0])
     if isolation.available() and (timeout is not None or is_user_code(law)):
         try:
             result = isolation.call(_detached, scenario, mode, optimal, timeout=timeout)
         except isolation.IsolatedError as exc:
             raise type(exc)(f"controller {law!r}: {exc}") from None
         result.scenario = scenario  # this process has it: not pickled back (its platform is most of the bytes)
+        for member, sc in zip(result.fleet or (), members, strict=False):
+            member.scenario = sc
         return result
+    if len(members) > 1 or members[0] is not scenario:  # a fleet (omnisim.runs.fleet_run)
+        from omnisim.runs.fleet_run import run_fleet
+
+        return run_fleet(scenario, mode)  # type: ignore[arg-type]
     started = time.perf_counter()
     mode = mode or scenario.spec.simulation.mode
     ctl = scenario.spec.controller

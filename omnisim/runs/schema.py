@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import importlib.util
 import math
-import re
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -53,8 +52,10 @@ from omnisim.runs.schema_base import (
     Triple,
     _Block,
     _listed,
+    run_name_problem,
 )
 from omnisim.runs.schema_errors import validation_message
+from omnisim.runs.schema_fleet import check_fleet
 from omnisim.runs.schema_world import MAX_RAYS, MotionSpec, ObstacleSpec, PerceptionSpec
 
 __all__ = [
@@ -81,25 +82,6 @@ MIN_TIMESTEP = 1e-5
 MAX_SAMPLES = 1_000_000
 #: The most physics steps of a run, duration / timestep (about 20 minutes of wall time for omni3).
 MAX_PHYSICS_STEPS = 50_000_000
-#: The longest run name [characters].
-MAX_NAME_LENGTH = 128
-
-_RUN_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9._-]*")
-
-
-def run_name_problem(name: object) -> str | None:
-    """Why ``name`` cannot name a run's folder inside the output folder, or None if it can.
-
-    A run name is letters, digits, ``.``, ``_`` and ``-``, not starting with ``.`` (so never ``.`` or ``..``, no
-    path separator, no control character, no hidden folder), at most :data:`MAX_NAME_LENGTH` characters.
-    """
-    if not isinstance(name, str):
-        return "a run name is a string"
-    if len(name) > MAX_NAME_LENGTH:
-        return f"a run name has at most {MAX_NAME_LENGTH} characters (this one {len(name)})"
-    if not _RUN_NAME.fullmatch(name):
-        return "a run name is letters, digits, '.', '_' and '-', not starting with '.' (it names a folder in --out)"
-    return None
 
 
 class PenaltySpec(_Block):
@@ -322,18 +304,49 @@ class EnsembleSpec(_Block):
     )
 
 
+#: The most vehicles of one scenario (each sees every other: the constraints grow as the square).
+MAX_VEHICLES = 16
+
+
+class VehicleEntrySpec(_Block):
+    """One vehicle of a scenario with several (``vehicles:``): what the top-level keys say of a single one."""
+
+    name: Annotated[str, Strict()] = Field(description="the vehicle's name in metrics.json and the recording")
+    vehicle: Annotated[str, Strict(), Field(min_length=1)] = Field(description="as the top-level vehicle key")
+    start: Pose = Field(description="q0: x [m], y [m], heading [rad]")
+    goal: Pose = Field((0.0, 0.0, 0.0), description="q_f: x [m], y [m], heading [rad]")
+    controller: ControllerSpec = Field(description="its own controller, at its own controller.rate [Hz]")
+
+    @field_validator("name")
+    @classmethod
+    def _vehicle_name(cls, v: str) -> str:
+        if (problem := run_name_problem(v)) is not None:
+            raise ValueError(problem.replace("run name", "vehicle name"))
+        return v
+
+
 class ScenarioSpec(_Block):
-    """Schema 1 of a scenario file."""
+    """Schema 1 of a scenario file: one vehicle (``vehicle``, ``start``, ``goal``, ``controller``), or several
+    (``vehicles``, which replaces those four keys)."""
 
     name: Annotated[str, Strict()] | None = Field(
         None, description="run name (letters, digits, . _ -, not starting with .); defaults to the file's stem"
     )
-    vehicle: Annotated[str, Strict(), Field(min_length=1)] = Field(
-        description="omni3 | omni4 | robot_soccer_kit | mecanum4 | path to an MJCF file (relative to the scenario)"
+    vehicle: Annotated[str, Strict(), Field(min_length=1)] | None = Field(
+        None,
+        description="omni3 | omni4 | robot_soccer_kit | mecanum4 | path to an MJCF file (relative to the scenario); "
+        "required without vehicles",
     )
-    start: Pose = Field(description="q0: x [m], y [m], heading [rad]")
+    start: Pose | None = Field(None, description="q0: x [m], y [m], heading [rad]; required without vehicles")
     goal: Pose = Field((0.0, 0.0, 0.0), description="q_f: x [m], y [m], heading [rad]")
-    controller: ControllerSpec
+    controller: ControllerSpec | None = Field(None, description="the controller; required without vehicles")
+    vehicles: Annotated[tuple[VehicleEntrySpec, ...], BeforeValidator(_listed)] | None = Field(
+        None,
+        min_length=1,
+        max_length=MAX_VEHICLES,
+        description="several vehicles on one floor, each with its own controller (replaces vehicle, start, goal "
+        "and controller); each sees the others as moving obstacles",
+    )
     obstacles: Annotated[tuple[ObstacleSpec, ...], BeforeValidator(_listed)] = Field(
         (), max_length=MAX_OBSTACLES, description=f"vertical cylinders, at most {MAX_OBSTACLES}"
     )
@@ -385,6 +398,11 @@ def parse_spec(data: Any, where: str) -> ScenarioSpec:
         spec = ScenarioSpec.model_validate(data)
     except ValidationError as exc:
         raise ScenarioError(f"{where}: {validation_message(exc, data, ScenarioSpec, extra_keys=('schema',))}") from None
+    if spec.vehicles is not None:
+        return check_fleet(spec, where)
+    for key in ("vehicle", "start", "controller"):
+        if getattr(spec, key) is None:
+            raise ScenarioError(f"{where}: key {key!r}: required key is missing (or a vehicles list for several)")
     ctl = spec.controller
     if ctl.gains is None and ctl.law in _BUILTIN_LAWS:
         raise ScenarioError(

@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import math
+import re
 from typing import Annotated, Any
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, Strict
@@ -31,3 +32,24 @@ class _Block(BaseModel):
 
 
 Point = Annotated[tuple[Number, Number], BeforeValidator(_listed)]
+
+
+#: The longest run name [characters].
+MAX_NAME_LENGTH = 128
+
+_RUN_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9._-]*")
+
+
+def run_name_problem(name: object) -> str | None:
+    """Why ``name`` cannot name a run's folder inside the output folder, or None if it can.
+
+    A run name is letters, digits, ``.``, ``_`` and ``-``, not starting with ``.`` (so never ``.`` or ``..``, no
+    path separator, no control character, no hidden folder), at most :data:`MAX_NAME_LENGTH` characters.
+    """
+    if not isinstance(name, str):
+        return "a run name is a string"
+    if len(name) > MAX_NAME_LENGTH:
+        return f"a run name has at most {MAX_NAME_LENGTH} characters (this one {len(name)})"
+    if not _RUN_NAME.fullmatch(name):
+        return "a run name is letters, digits, '.', '_' and '-', not starting with '.' (it names a folder in --out)"
+    return None
