@@ -104,8 +104,9 @@ def _check_starts(fleet: FleetScenario) -> None:
             eps = a.epsilon
             if inside or dist <= 0.0 or (eps is not None and dist < eps):
                 what = "overlaps" if inside or dist <= 0.0 else f"lies inside the safety zone (epsilon {eps} m) of"
+                key = f"vehicles[{max(i, j)}].start"
                 raise ScenarioError(
-                    f"{fleet.where}: key 'vehicles[{max(i, j)}].start': vehicle {a.name!r} at {a.start.tolist()} {what} "
+                    f"{fleet.where}: key '{key}': vehicle {a.name!r} at {a.start.tolist()} {what} "
                     f"vehicle {b.name!r}'s disc (center {list(disc.center)}, radius {disc.radius:.3g} m; distance "
                     f"{dist:.3g} m): each vehicle sees the others as discs holding their outlines"
                 )
