@@ -202,3 +202,71 @@ def test_check_model_scales_to_the_actuators_reach() -> None:
     kit = World(SOCCER_KIT)
     r = float(np.min(kit.geometry.wheel_radii))
     assert reach_scale(kit) == pytest.approx(0.5 * 16.0 * r, rel=1e-3)
+
+
+SUMMIT = MODELS_DIR / "summit_xls" / "summit_xls.xml"
+
+
+def test_summit_xls_mecanum_loads_as_its_author_wrote_it() -> None:
+    """JunHeonYoon/mujoco_mecanum's Summit XL Steel: 4 wheels found by structure, their roller angle read from the
+    author's roller axes (0.0435 along the axle, 0.0243 along the tangent: atan(0.0435 / 0.0243) = 60.8°), the
+    author's contact bits (contype 1, conaffinity 0) kept among the platform's geoms, the floor touching them."""
+    p = load_platform(SUMMIT)
+    names = dict(p.adaptation.aliases)
+    assert names["body:chassis"] == "base_footprint"
+    assert [names[f"joint:wheel{i}"] for i in (1, 2, 3, 4)] == [
+        f"{w}_wheel_rolling_joint" for w in ("front_right", "front_left", "back_right", "back_left")
+    ]
+    assert p.adaptation.hull_outline and p.adaptation.held == ()
+    assert not [f for f in p.findings if f.severity == "error"]
+    g = p.geometry
+    assert g.wheels is not None
+    np.testing.assert_allclose(np.abs(g.wheel_positions), [[0.2225, 0.2045]] * 4, atol=1e-9)
+    gamma = math.atan2(0.0435, math.hypot(0.0235, 0.0062968))
+    assert sorted(w.roller_angle for w in g.wheels) == pytest.approx([-gamma] * 2 + [gamma] * 2, abs=1e-6)
+    # the mean of max over rollers of (c cos φ + R): spheres of R = 0.08 m on a ring of c = 0.0454 m, 12 per turn
+    c = math.hypot(0.0438516, 0.01175)
+    phi = np.linspace(-math.pi / 12, math.pi / 12, 2001)
+    assert g.wheel_radii == pytest.approx([float(np.mean(c * np.cos(phi))) + 0.08] * 4, abs=1e-4)
+    world = World(SUMMIT)
+    m = world.model
+    floor = m.geom("floor").id
+    mine = [k for k in range(m.ngeom) if k != floor and (m.geom_contype[k] or m.geom_conaffinity[k])]
+    assert len(mine) == 1 + 4 * 13 and all(m.geom_contype[k] == 1 for k in mine)
+    assert all(m.geom_contype[floor] & m.geom_conaffinity[k] for k in mine)
+    assert not any(m.geom_contype[a] & m.geom_conaffinity[b] for a in mine for b in mine)
+
+
+def test_summit_xls_mecanum_moves_as_w_plus_u() -> None:
+    """The measured body twist against W⁺u on physics, for a translation off the axes and a combined twist within
+    the wheels' 10 N·m (check-model raises on any MuJoCo warning or a non-finite state)."""
+    g = load_platform(SUMMIT).geometry
+    report = check_model(SUMMIT, motions=_motions(0.4, g.d), **SHORT)
+    _assert_twist_is_w_plus_u(report, g)
+
+
+def test_summit_xls_rollers_as_published_are_named_held(tmp_path: Path) -> None:
+    """The author's roller damping (0.1 N·m·s/rad on each of the 48 roller hinges) is found and named."""
+    text = SUMMIT.read_text()
+    damped = text.replace('damping="0" limited', 'damping="0.1" limited')
+    assert damped.count('damping="0.1"') == 48
+    path = tmp_path / "damped.xml"
+    path.write_text(damped)
+    (held,) = [f for f in load_platform(path).findings if f.kind == "rollers_held"]
+    assert held.severity == "error" and "damping 0.1 N·m·s/rad (set on the joint) on 48 roller hinges" in held.message
+    assert "front_right_slipping_0_joint" in held.message
+
+
+@pytest.mark.parametrize("name", ["summit-xls-free", "summit-xls-cluttered"])
+def test_summit_xls_reaches_the_goal_with_laws_7_and_11(name: str) -> None:
+    """Law (7) in free space and law (11) among three circles, physics beside the twin: both reach the goal, V never
+    rises, neither touches an obstacle, and no wheel is commanded beyond u_max."""
+    import omnisim
+
+    result = omnisim.run_scenario(f"examples/{name}", mode="both")
+    for mode in ("physics", "kinematic"):
+        block = result.metrics[mode]
+        assert block["reached_goal"] and block["lyapunov_monotone"] and not block["collided"], (mode, block)
+        assert block["max_abs_u"] <= block["u_max"] + 1e-9
+        if name.endswith("cluttered"):
+            assert block["min_clearance"] > 0.0 and block["max_active_constraints"] > 0

@@ -80,6 +80,7 @@ WHEELS = {
     "omni4": 4,
     "robot_soccer_kit": 3,
     "mecanum4": 4,
+    "summit_xls": 4,
 }
 SHIPPED = sorted(p for p in (ROOT / "scenarios").rglob("*.yaml") if p.parent.name != "campaigns")  # not campaigns
 

@@ -23,7 +23,9 @@ MAX_STEPS = 1_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("model", help="omni3, omni4, robot_soccer_kit, mecanum4 or a path to a vehicle MJCF file")
+    parser.add_argument(
+        "model", help="omni3, omni4, robot_soccer_kit, mecanum4, summit_xls or a path to a vehicle MJCF file"
+    )
     parser.add_argument(
         "--tolerance", type=float, default=DEFAULT_TOLERANCE, help="largest relative error (and direction [rad])"
     )

@@ -1,7 +1,8 @@
 """Platform model files: find an MJCF file, parse it into the scene template, compile it.
 
-A platform is named ``omni3``, ``omni4``, ``robot_soccer_kit`` or ``mecanum4`` (the files in ``models/``) or given
-as a path to any vehicle-only MJCF file (read as its author wrote it: :mod:`omnisim.physics.adapter`). The vehicle
+A platform is named ``omni3``, ``omni4``, ``robot_soccer_kit``, ``mecanum4`` or ``summit_xls`` (the files in
+``models/``) or given as a path to any vehicle-only MJCF file (read as its author wrote it:
+:mod:`omnisim.physics.adapter`). The vehicle
 is always compiled inside the scene template ``models/scene.xml`` (floor, light, sky), whose ``<include>`` is
 pointed at the chosen vehicle file, so that every model runs in the same world.
 
@@ -26,12 +27,13 @@ from omnisim.physics.elements import validate_model
 #: carried by the wheel as package data (see :mod:`omnisim.package_data`).
 MODELS_DIR = data_dir("models")
 #: Built-in platform names and their vehicle files: omnisim's two, then the shipped models of their own folders
-#: (an external model read as its authors wrote it, and a generated mecanum platform; ``models/README.md``).
+#: (external models read as their authors wrote them, and a generated mecanum platform; ``models/README.md``).
 BUILTIN_MODELS = {
     "omni3": "omni3.xml",
     "omni4": "omni4.xml",
     "robot_soccer_kit": "robot_soccer_kit/robot_soccer_kit.xml",
     "mecanum4": "mecanum4/mecanum4.xml",
+    "summit_xls": "summit_xls/summit_xls.xml",
 }
 #: The scene template every vehicle is compiled in, and the scenes for viewing each built-in platform.
 SCENE_TEMPLATE = "scene.xml"

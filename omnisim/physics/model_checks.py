@@ -13,6 +13,7 @@ unrealistic), roller armature far above the roller's own inertia.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -69,7 +70,9 @@ def _setter(spec: mujoco.MjSpec, joint_name: str, attr: str, value: float) -> st
     joint = spec.joint(joint_name)
     cls = getattr(getattr(joint, "classname", None), "name", "") if joint is not None else ""
     default = spec.find_default(cls) if cls else None
-    if default is not None and abs(float(getattr(default.joint, attr)) - value) <= 1e-15:
+    # MuJoCo 4 gives a joint's damping as an array (the linear coefficient first); frictionloss is a number
+    given = float(np.ravel(getattr(default.joint, attr))[0]) if default is not None else math.nan
+    if abs(given - value) <= 1e-15:
         return f"set by default class '{cls}'"
     return "set on the joint"
 

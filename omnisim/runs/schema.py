@@ -329,7 +329,9 @@ class ScenarioSpec(_Block):
         None, description="run name (letters, digits, . _ -, not starting with .); defaults to the file's stem"
     )
     vehicle: Annotated[str, Strict(), Field(min_length=1)] = Field(
-        description="omni3 | omni4 | robot_soccer_kit | mecanum4 | path to an MJCF file (relative to the scenario)"
+        description=(
+            "omni3 | omni4 | robot_soccer_kit | mecanum4 | summit_xls | path to an MJCF file (relative to the scenario)"
+        )
     )
     start: Pose = Field(description="q0: x [m], y [m], heading [rad]")
     goal: Pose = Field((0.0, 0.0, 0.0), description="q_f: x [m], y [m], heading [rad]")
