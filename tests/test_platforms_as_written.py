@@ -52,6 +52,8 @@ def test_omniwheel_platforms_move_as_w_plus_u(tmp_path: Path, n: int) -> None:
     g = load_platform(path).geometry
     report = check_model(path, motions=_motions(0.8, g.d), **SHORT)
     _assert_twist_is_w_plus_u(report, g)
+    if n == 3:  # three wheels always stand (a plane through three points), and both roller rows keep one touching
+        assert all(r.off_floor == (0.0, 0.0, 0.0) for r in report.results)
 
 
 def test_mecanum_platform_moves_as_w_plus_u(tmp_path: Path) -> None:
@@ -243,6 +245,22 @@ def test_summit_xls_mecanum_moves_as_w_plus_u() -> None:
     g = load_platform(SUMMIT).geometry
     report = check_model(SUMMIT, motions=_motions(0.4, g.d), **SHORT)
     _assert_twist_is_w_plus_u(report, g)
+
+
+def test_summit_xls_arc_that_fails_rocks_on_three_wheels() -> None:
+    """check-model's failing motion on this model (arc right) and why: its rolling radius ripples by 1.5 mm (sphere
+    rollers on a ring), more than the contacts sink, so the rigid chassis stands on three wheels; the report gives
+    each wheel's share of the samples off the floor and the table names them with the author's joint names."""
+    from omnisim.physics.fidelity import reach_scale, standard_motions
+
+    world = World(SUMMIT)
+    (arc,) = [m for m in standard_motions(world.geometry, reach_scale(world)) if m.name == "arc right"]
+    report = check_model(SUMMIT, motions=(arc,))
+    (r,) = report.results
+    assert not r.passed and max(r.off_floor) > 0.1 and min(r.off_floor) < 0.01
+    worst = ("front_right", "front_left", "back_right", "back_left")[int(np.argmax(r.off_floor))]
+    assert "arc right: wheels off the floor (share of the samples): " in report.table()
+    assert f"{worst}_wheel_rolling_joint {100 * max(r.off_floor):.0f}%" in report.table()
 
 
 def test_summit_xls_rollers_as_published_are_named_held(tmp_path: Path) -> None:

@@ -13,6 +13,11 @@ Errors, relative to the motion's characteristic speed s = max(|v|, d |ω|) [m/s]
 - spin error: ``d |ω_meas - ω_cmd| / s``.
 
 A motion passes when each of its errors is within the tolerance (the direction error read in radians).
+
+Each motion also reports, per wheel, the share of the measured samples in which none of the wheel's colliding geoms
+touches the floor (``off_floor``): a rigid chassis on four or more wheels whose rolling radius ripples more than
+its contacts sink stands on three of them, and a wheel in the air drives nothing. The table names the wheels off
+the floor for more than :data:`OFF_FLOOR_NOTE` of a motion.
 """
 
 from __future__ import annotations
@@ -33,6 +38,8 @@ DEFAULT_TOLERANCE = 0.03
 DEFAULT_SETTLE = 1.0  # [s]
 DEFAULT_DURATION = 2.0  # [s]
 SAMPLE_STEPS = 10  # steps per measured pose increment
+#: A wheel off the floor for more than this share of a motion's samples is named in the table [-].
+OFF_FLOOR_NOTE = 0.01
 
 
 @dataclass(frozen=True)
@@ -66,6 +73,7 @@ class MotionResult:
     direction_error: float | None
     spin_error: float
     passed: bool
+    off_floor: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -86,6 +94,7 @@ class CheckReport:
     speed_scale: float = 1.0
     findings: tuple[str, ...] = ()
     problems: tuple[str, ...] = ()
+    wheel_names: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -132,6 +141,14 @@ class CheckReport:
                 f"{r.name:<16} {c:>24} {m:>24} {100 * r.speed_error:6.2f}% {dirs} {100 * r.spin_error:6.2f}%  "
                 f"{'yes' if r.passed else 'NO'}"
             )
+        for r in self.results:
+            off = [(i, share) for i, share in enumerate(r.off_floor) if share > OFF_FLOOR_NOTE]
+            if off:
+                named = ", ".join(
+                    f"{self.wheel_names[i] if i < len(self.wheel_names) else f'wheel{i + 1}'} {100 * share:.0f}%"
+                    for i, share in off
+                )
+                lines.append(f"  {r.name}: wheels off the floor (share of the samples): {named}")
         w = self.worst()
         lines += [
             "",
@@ -219,7 +236,9 @@ def _se2_log_increments(poses: np.ndarray, dt: float) -> np.ndarray:
     return np.array([np.mean(vx), np.mean(vy), np.mean(dth)]) / dt
 
 
-def _evaluate(motion: Motion, measured: np.ndarray, u: np.ndarray, d: float, tolerance: float) -> MotionResult:
+def _evaluate(
+    motion: Motion, measured: np.ndarray, u: np.ndarray, d: float, tolerance: float, off_floor: tuple[float, ...] = ()
+) -> MotionResult:
     cmd = np.asarray(motion.twist)
     v_cmd, v_meas = cmd[:2], measured[:2]
     s = max(float(np.hypot(*v_cmd)), d * abs(cmd[2]))
@@ -241,6 +260,7 @@ def _evaluate(motion: Motion, measured: np.ndarray, u: np.ndarray, d: float, tol
         None if direction_error is None else float(direction_error),
         float(spin_error),
         bool(passed),
+        off_floor,
     )
 
 
@@ -282,6 +302,8 @@ def check_model(
     w_body = geometry.wheel_matrix_body()
     n_settle = max(0, round(settle / timestep))
     n_samples = max(1, round(duration / (timestep * SAMPLE_STEPS)))
+    floor = int(world.model.geom("floor").id)
+    wheel_of = {g: i for i, geoms in enumerate(world.platform.elements.rollers) for g in geoms}
     results = []
     for motion in motions:
         world.reset()
@@ -290,9 +312,11 @@ def check_model(
         world.step(n_settle)
         poses = np.empty((n_samples + 1, 3))
         poses[0] = world.pose()
+        off = np.zeros(geometry.n_wheels)
         for k in range(1, n_samples + 1):
             world.step(SAMPLE_STEPS)
             poses[k] = world.pose()
+            off += _wheels_off_floor(world, wheel_of, floor)
         warnings = {k: v for k, v in world.warnings().items() if v}
         if warnings or not np.all(np.isfinite(world.data.qpos)):
             raise SimulationError(
@@ -300,7 +324,7 @@ def check_model(
                 f"MuJoCo warnings {warnings or 'none'}, finite state: {bool(np.all(np.isfinite(world.data.qpos)))}"
             )
         measured = _se2_log_increments(poses, timestep * SAMPLE_STEPS)
-        results.append(_evaluate(motion, measured, u, geometry.d, tolerance))
+        results.append(_evaluate(motion, measured, u, geometry.d, tolerance, tuple((off / n_samples).tolist())))
     return CheckReport(
         model=world.platform.name,
         vehicle=str(world.platform.paths.vehicle),
@@ -316,4 +340,19 @@ def check_model(
         speed_scale=scale,
         findings=tuple(str(f) for f in world.platform.findings),
         problems=tuple(f.message for f in world.platform.findings if f.severity == "error"),
+        wheel_names=tuple(
+            world.platform.adaptation.author_name("joint", f"wheel{i}") for i in range(1, geometry.n_wheels + 1)
+        ),
     )
+
+
+def _wheels_off_floor(world: World, wheel_of: dict[int, int], floor: int) -> np.ndarray:
+    """1 for each wheel none of whose colliding geoms touches the floor now, else 0."""
+    off = np.ones(world.geometry.n_wheels)
+    ncon = world.data.ncon
+    if ncon:
+        for g1, g2 in world.data.contact.geom[:ncon].tolist():
+            other = g2 if g1 == floor else g1 if g2 == floor else -1
+            if other in wheel_of:
+                off[wheel_of[other]] = 0.0
+    return off
