@@ -334,8 +334,8 @@ class ScenarioSpec(_Block):
     )
     vehicle: Annotated[str, Strict(), Field(min_length=1)] | None = Field(
         None,
-        description="omni3 | omni4 | robot_soccer_kit | mecanum4 | path to an MJCF file (relative to the scenario); "
-        "required without vehicles",
+        description="omni3 | omni4 | robot_soccer_kit | mecanum4 | summit_xls | path to an MJCF file (relative to the "
+        "scenario); required without vehicles",
     )
     start: Pose | None = Field(None, description="q0: x [m], y [m], heading [rad]; required without vehicles")
     goal: Pose = Field((0.0, 0.0, 0.0), description="q_f: x [m], y [m], heading [rad]")
