@@ -71,9 +71,13 @@ def run_ensemble(
     )
 
     def member(doc: dict[str, Any]) -> Scenario:
+        if doc.get("vehicles") is not None:  # several vehicles: each one's scenario (omnisim.runs.fleet_scenario)
+            from omnisim.runs.fleet_scenario import fleet_from_mapping
+
+            return fleet_from_mapping(doc, sc.path)
         return Scenario(parse_spec(doc, sc.where), sc.path, sc.platform)
 
-    document = sc.spec.model_dump(mode="json")
+    document = sc.mapping()
     docs, redrawn = member_documents(document, sc.name, perturbation, member)
     nominal = run_scenario(sc, mode, loop=loop)
     metrics = [nominal.metrics] + [run_scenario(member(doc), mode, loop=loop).metrics for doc in docs[1:]]

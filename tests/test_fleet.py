@@ -285,3 +285,21 @@ def test_the_recording_draws_every_vehicle_and_its_twin(code: Path, tmp_path: Pa
             assert f"/world/{name}/{mode}/platform" in paths and f"/world/{name}/{mode}/path" in paths
             assert f"/plots/e/{name}/{mode}" in paths
         assert f"/world/{name}/goal" in paths
+
+
+def test_an_ensemble_moves_every_vehicles_start_by_its_own_draw(code: Path) -> None:
+    from omnisim.runs.ensemble import Perturbation, member_documents
+
+    sc = _fleet(code, [_held(code), _passer(2.6)], duration=1.0)
+    where = code.parent / "fleet.yaml"
+    docs, redrawn = member_documents(
+        sc.mapping(), sc.name, Perturbation(5, (0.01, 0.02, 0.0), 3), lambda d: scenario_from_mapping(d, where)
+    )
+    assert len(docs) == 5 and redrawn == 0
+    nominal = np.array([v["start"] for v in docs[0]["vehicles"]])
+    moves = np.array([[v["start"] for v in d["vehicles"]] for d in docs[1:]]) - nominal
+    assert np.all(np.abs(moves[..., 0]) <= 0.01) and np.all(np.abs(moves[..., 1]) <= 0.02)
+    assert np.all(moves[..., 2] == 0.0) and np.all(moves[..., :2] != 0.0)
+    assert not np.allclose(moves[:, 0], moves[:, 1])  # each vehicle its own draw
+    member = scenario_from_mapping(docs[1], code.parent / "fleet.yaml")
+    assert np.allclose(member.members[1].start, nominal[1] + moves[0, 1])

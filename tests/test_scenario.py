@@ -92,8 +92,18 @@ def test_every_shipped_scenario_loads_as_its_file_says(path):
     ``c: auto`` the bound (14) at a start outside the zones, c = ⌊½⟨λe0, e0⟩ / (0.81 ε²)⌋ + 1."""
     doc = yaml.safe_load(path.read_text())
     sc = load_scenario(path)
-    ctl, sim = doc["controller"], doc.get("simulation", {})
     assert sc.name == doc.get("name", path.stem)
+    if "vehicles" in doc:  # several vehicles: each one's scenario, as its entry and the shared keys say
+        shared = {k: v for k, v in doc.items() if k not in ("vehicles", "name")}
+        assert [m.name for m in sc.members] == [v["name"] for v in doc["vehicles"]]
+        for entry, member in zip(doc["vehicles"], sc.members, strict=True):
+            _check_loaded({**shared, **entry}, member)
+        return
+    _check_loaded(doc, sc)
+
+
+def _check_loaded(doc: dict, sc) -> None:
+    ctl, sim = doc["controller"], doc.get("simulation", {})
     assert sc.geometry.n_wheels == WHEELS[doc["vehicle"]]
     assert sc.start.tolist() == [float(v) for v in doc["start"]]
     assert sc.goal.tolist() == [float(v) for v in doc.get("goal", [0, 0, 0])]

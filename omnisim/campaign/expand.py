@@ -101,23 +101,12 @@ def draw(axis: Axis, rng: np.random.Generator) -> Any:
     return axis.params[int(rng.integers(len(axis.params)))]
 
 
-def scenario_mapping(sc: Any, exclude_defaults: bool = False) -> dict[str, Any]:
-    """The document of a loaded scenario, every default filled in (or left out, ``exclude_defaults``); a fleet's
-    with its ``vehicles`` and without the top-level keys they replace."""
-    fleet = getattr(sc, "fleet_spec", None)
-    if fleet is not None:
-        from omnisim.runs.schema_fleet import REPLACED
-
-        return fleet.model_dump(mode="json", exclude=set(REPLACED), exclude_defaults=exclude_defaults)
-    return sc.spec.model_dump(mode="json", exclude_defaults=exclude_defaults)
-
-
 def sources(campaign: Campaign) -> list[Source]:
     """The scenario files' and drawn tasks' scenarios (names unique)."""
     out: list[Source] = []
     for path in campaign.scenario_paths:
         sc = load_scenario(path)
-        mapping = scenario_mapping(sc)
+        mapping = sc.mapping()
         mapping["name"] = sc.name
         out.append(Source(sc.name, sc.name, mapping, path))
     if campaign.spec.tasks is not None:
@@ -217,8 +206,8 @@ def _study_cases(
                     f"{where}: the case of {source.name} with {_describe(given)} (sample {k}) is not a valid "
                     f"scenario: {exc}"
                 ) from None
-            full = scenario_mapping(scenario)
-            resolved = scenario_mapping(scenario, exclude_defaults=True)
+            full = scenario.mapping()
+            resolved = scenario.mapping(exclude_defaults=True)
             out.append(
                 Case(
                     case_hash(resolved, controller, keys),

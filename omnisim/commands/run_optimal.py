@@ -53,7 +53,7 @@ def _task(path: Path, document: Any, args: argparse.Namespace) -> tuple[Path, An
     the task has something to solve (start and goal apart: exit 2)."""
     from omnisim.runs.optimal_plan import problem_of, tracks_optimal
 
-    if "vehicles" in document:  # several vehicles: no time-optimal plan (their loop is the direct one)
+    if document.get("vehicles") is not None:  # several vehicles: no time-optimal plan (their loop is the direct one)
         if args.optimal:
             raise OmnisimError(f"--optimal: {path}: T* is a single vehicle's bound; this scenario has vehicles")
         return None

@@ -97,13 +97,17 @@ def member_documents(
     """
     rng = np.random.default_rng(np.random.SeedSequence([perturbation.seed, 0x0E5E]))
     base = {k: v for k, v in document.items() if k != "ensemble"}
-    q0 = np.asarray(base["start"], dtype=float)
+    # one start, or with several vehicles each vehicle's, every one moved by its own draw
+    holders = base.get("vehicles") or [base]
+    starts = [np.asarray(h["start"], dtype=float) for h in holders]
+    q0 = starts[0]
     half = np.asarray(perturbation.start, dtype=float)
     members, redrawn = [base], 0
     for k in range(1, perturbation.runs):
         for _draw in range(MAX_DRAWS):
             doc = copy.deepcopy(base)
-            doc["start"] = [float(v) for v in q0 + rng.uniform(-half, half)]
+            for holder, start in zip(doc.get("vehicles") or [doc], starts, strict=True):
+                holder["start"] = [float(v) for v in start + rng.uniform(-half, half)]
             doc["seed"] = int(rng.integers(0, 2**31 - 1))
             doc["name"] = member_name(name, k)
             try:

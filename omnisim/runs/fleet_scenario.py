@@ -48,6 +48,12 @@ class FleetScenario(Scenario):
         """The vehicles' names, in order."""
         return tuple(m.name for m in self.members)
 
+    def mapping(self, exclude_defaults: bool = False) -> dict[str, Any]:
+        """The fleet as a document: its ``vehicles``, without the top-level keys they replace."""
+        from omnisim.runs.schema_fleet import REPLACED
+
+        return self.fleet_spec.model_dump(mode="json", exclude=set(REPLACED), exclude_defaults=exclude_defaults)
+
     def override(self, **blocks: dict[str, Any]) -> Scenario:
         """A copy with the blocks changed for every vehicle: ``controller`` in each vehicle's entry, any other
         block at the top level (e.g. ``override(simulation={"mode": "physics"})``)."""

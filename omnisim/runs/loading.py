@@ -80,7 +80,7 @@ def scenario_from_mapping(data: Any, path: Path | None = None) -> Scenario:
     schema = data.get("schema", SCHEMA_VERSION)
     if type(schema) is not int or schema != SCHEMA_VERSION:  # neither true nor 1.0
         raise ScenarioError(f"{where}: key 'schema': only schema {SCHEMA_VERSION} is known, got {short_repr(schema)}")
-    if "vehicles" in data:  # several vehicles: one scenario each (omnisim.runs.fleet_scenario)
+    if data.get("vehicles") is not None:  # several vehicles: one scenario each (omnisim.runs.fleet_scenario)
         from omnisim.runs.fleet_scenario import fleet_from_mapping
 
         return fleet_from_mapping(data, path)

@@ -93,6 +93,10 @@ class Scenario:
             data[block] = data[block] | changes
         return Scenario(parse_spec(data, self.where), self.path, self.platform)
 
+    def mapping(self, exclude_defaults: bool = False) -> dict[str, Any]:
+        """The scenario as a document (JSON types), every default filled in or, ``exclude_defaults``, left out."""
+        return self.spec.model_dump(mode="json", exclude_defaults=exclude_defaults)
+
     @property
     def start(self) -> np.ndarray:
         """q0 (3,) [m, m, rad]."""
