@@ -303,3 +303,24 @@ def test_an_ensemble_moves_every_vehicles_start_by_its_own_draw(code: Path) -> N
     assert not np.allclose(moves[:, 0], moves[:, 1])  # each vehicle its own draw
     member = scenario_from_mapping(docs[1], code.parent / "fleet.yaml")
     assert np.allclose(member.members[1].start, nominal[1] + moves[0, 1])
+
+
+def test_the_discs_constraints_are_a_circle_fields_of_that_reach(rng: np.random.Generator) -> None:
+    from omnisim.core.fleet import fleet_constraints
+    from omnisim.core.obstacles import Circle, CircleField
+    from omnisim.physics.platform import load_platform
+
+    geometry = load_platform("omni4").geometry
+    near = far = 0
+    for _ in range(200):
+        q = np.array([*rng.uniform(-1, 1, 2), rng.uniform(-3, 3)])
+        discs = [Circle(tuple(rng.uniform(-6, 6, 2)), float(rng.uniform(0.3, 1.2))) for _ in range(3)]
+        got = fleet_constraints(geometry, q, None, discs, reach=1.0)
+        want = CircleField(geometry, discs, reach=1.0).evaluate(q)
+        assert np.array_equal(got.distance, want.distance) and np.array_equal(got.gradient, want.gradient)
+        assert np.array_equal(np.isnan(got.platform_point), np.isnan(want.platform_point))
+        if np.isfinite(want.distance).any():
+            near += 1
+        else:
+            far += 1
+    assert near > 20 and far > 20  # both the evaluated and the screened branch

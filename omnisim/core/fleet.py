@@ -52,7 +52,13 @@ def fleet_constraints(
     ``+inf`` beyond ``reach`` [m], as the obstacles' of a field of that reach)."""
     if not discs:
         return obstacles
-    own = CircleField(geometry, discs, reach=reach).evaluate(q)
+    mine = outline_radius(geometry)
+    far = all(math.hypot(c.center[0] - q[0], c.center[1] - q[1]) - c.radius - mine > reach for c in discs)
+    if far:  # every disc beyond reach of every side: the constraints a field of that reach reports, at no cost
+        n = geometry.n_sides * len(discs)
+        own = Constraints(np.full(n, math.inf), np.zeros((n, 3)), np.full((n, 2), math.nan), np.full((n, 2), math.nan))
+    else:
+        own = CircleField(geometry, discs, reach=reach).evaluate(q)
     if obstacles is None or not obstacles.n:
         return own
     return Constraints(

@@ -19,6 +19,8 @@ controller fails stops every vehicle there; the traces carry ``info["error"]`` n
 
 from __future__ import annotations
 
+import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -115,8 +117,12 @@ def _finish(a: _Agent, mode: str, info: dict[str, object], error: str | None, ex
     )
 
 
-def run_fleet_physics(fleet: FleetScenario) -> tuple[list[Trace], FleetWorld]:
-    """The physics of every vehicle in one MuJoCo model; one trace per vehicle and the world they ran in."""
+def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = None) -> tuple[list[Trace], FleetWorld]:
+    """The physics of every vehicle in one MuJoCo model; one trace per vehicle and the world they ran in.
+
+    ``timings``, if given, receives the wall times [s] of the ``setup`` (model, fields, buffers) and the ``loop``.
+    """
+    started = time.perf_counter()
     spec = fleet.spec
     members = fleet.members
     eps = next((m.epsilon for m in members if m.epsilon is not None), None)
@@ -143,6 +149,7 @@ def run_fleet_physics(fleet: FleetScenario) -> tuple[list[Trace], FleetWorld]:
     for a in agents:
         a.u = np.zeros(a.geometry.n_wheels)
     step, error = 0, None
+    loop_started = time.perf_counter()
     poses = [v.pose_and_rate() for v in world.views]
     while error is None and not all(a.done for a in agents):
         target = min(a.next_step for a in agents if not a.done)
@@ -158,7 +165,10 @@ def run_fleet_physics(fleet: FleetScenario) -> tuple[list[Trace], FleetWorld]:
             a.rows.extra["wheel_speed"][a.k] = world.views[i].wheel_rates()
             if contacts[i][0]:
                 a.rows.contact[a.k] = True
-            why = world.views[i].diverged(q)
+            last = a.k == a.times.shape[0] - 1
+            why = None
+            if not (math.isfinite(q[0]) and math.isfinite(q[1]) and math.isfinite(q[2])) or a.k % 10 == 0 or last:
+                why = world.views[i].diverged(q)  # NaN at once, warnings and tilt every 10 instants (as one vehicle's)
             if why is not None:
                 error = f"diverged at t = {world.time:.3f} s: {why} (vehicle {fleet.vehicle_names[i]!r}, physics)"
         qs = [p[0] for p in poses]
@@ -181,6 +191,8 @@ def run_fleet_physics(fleet: FleetScenario) -> tuple[list[Trace], FleetWorld]:
             a.rows.record(a.k, out, con, a.u)
             world.views[i].set_rim_speeds(a.u if scales[i] == 1.0 else a.u * scales[i])
             a.k += 1
+    if timings is not None:
+        timings.update(setup=loop_started - started, loop=time.perf_counter() - loop_started)
     traces = []
     for a in agents:
         wheel = a.rows.extra["wheel_speed"]
