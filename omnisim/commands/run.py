@@ -139,7 +139,7 @@ def execute(job: Job, progress: Any = None) -> Outcome:
 def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
     from omnisim.atomic import atomic_write, atomic_write_text
     from omnisim.runs.loading import load_scenario, scenario_from_mapping
-    from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, metrics_json
+    from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, metrics_json, write_vehicle
     from omnisim.runs.runner import run_scenario
 
     if job.record:  # a writer process imports Rerun while this one simulates (see omnisim.recording.writer)
@@ -161,6 +161,8 @@ def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
         from omnisim.runs.trace_file import TRACE_FILE, write_trace  # the signals for omnisim report
 
         atomic_write(folder / TRACE_FILE, lambda tmp: write_trace(result, tmp))
+    for member in result.fleet or ():  # several vehicles: each one's own files, for omnisim report
+        write_vehicle(folder, result, member, job.record or job.trace)
     result.metrics["wall_time"] = round(time.perf_counter() - started, 3)
     atomic_write_text(folder / METRICS_FILE, metrics_json(result.metrics))
     return Outcome(

@@ -121,7 +121,7 @@ def write_batch(out: Path, runs: Sequence[tuple[str, str | None]]) -> Path:
     Raises:
         ReportError: no run of the batch finished, or a run folder lacks its trace.
     """
-    from omnisim.report.sources import read_run
+    from omnisim.report.sources import read_run, read_run_or_fleet
     from omnisim.runs.output import METRICS_FILE
 
     sources: list[Source] = []
@@ -130,10 +130,11 @@ def write_batch(out: Path, runs: Sequence[tuple[str, str | None]]) -> Path:
         folder = Path(out) / name if controller is None else Path(out) / name / controller
         if not (folder / METRICS_FILE).is_file():
             continue
-        run = read_run(folder, controller=controller)
         if controller is None:
-            sources.append(run)
-        elif name in groups:
+            sources.append(read_run_or_fleet(folder))  # several vehicles: a group of its vehicles' runs
+            continue
+        run = read_run(folder, controller=controller)
+        if name in groups:
             groups[name].runs.append(run)
         else:
             groups[name] = Group(Path(out) / name, [run])

@@ -85,9 +85,16 @@ def comparison(group: Group) -> str:
         cells.append(verdict(run.metrics["passed"], run.metrics.get("error")))
         cells += [esc(num(r[k], ".3g")) for k in ("t_phys", "t_twin", "clear", "u", "track", "wall")]
         rows.append(cells)
-    head = ["controller", "spec", "result", "t_goal physics [s]", "t_goal twin [s]", "min clearance [m]"]
+    head = [
+        group.kind,
+        "controller" if group.kind == "vehicle" else "spec",
+        "result",
+        "t_goal physics [s]",
+        "t_goal twin [s]",
+        "min clearance [m]",
+    ]
     head += ["max |u| [m/s]", "max tracking error [m]", "wall [s]"]
-    return f"<h3>{esc(group.name)}: the controllers compared</h3>" + table(head, rows, raw=True)
+    return f"<h3>{esc(group.name)}: the {group.kind}s compared</h3>" + table(head, rows, raw=True)
 
 
 def _expectations(m: dict[str, Any]) -> str:

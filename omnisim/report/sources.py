@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from omnisim.errors import ReportError
-from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, TRACE_FILE
+from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, TRACE_FILE, VEHICLES_DIR
 
 CAMPAIGN_FILE = "campaign.json"
 SUMMARY_FILE = "summary.json"
@@ -72,10 +72,12 @@ class Run:
 
 @dataclass
 class Group:
-    """A scenario run with several controllers: one :class:`Run` per controller."""
+    """A scenario run with several controllers: one :class:`Run` per controller (``kind`` "controller"); or a run
+    of several vehicles: one per vehicle (``kind`` "vehicle")."""
 
     folder: Path
     runs: list[Run]
+    kind: str = "controller"
 
     @property
     def name(self) -> str:
@@ -181,6 +183,18 @@ def _is_run(folder: Path) -> bool:
     return (folder / METRICS_FILE).is_file()
 
 
+def read_run_or_fleet(folder: Path) -> Run | Group:
+    """The run in ``folder``; a run of several vehicles as a :class:`Group` of its vehicles' runs
+    (``vehicles/<name>/``, each section titled ``<run> / <vehicle>``), when they were written."""
+    run = read_run(folder)
+    names = run.metrics.get("vehicles")
+    if not isinstance(names, dict):
+        return run
+    subs = [folder / VEHICLES_DIR / str(n) for n in names]
+    runs = [read_run(s, controller=s.name) for s in subs if _is_run(s) and (s / TRACE_FILE).is_file()]
+    return Group(folder, runs, "vehicle") if len(runs) == len(subs) else run
+
+
 def find_sources(path: Path) -> list[Source]:
     """What ``path`` holds, read and checked.
 
@@ -197,13 +211,13 @@ def find_sources(path: Path) -> list[Source]:
     if (path / CAMPAIGN_FILE).is_file():
         return [read_campaign(path)]
     if _is_run(path):
-        return [read_run(path)]
+        return [read_run_or_fleet(path)]
     found: list[Source] = []
     for child in sorted(p for p in path.iterdir() if p.is_dir() and not p.name.startswith(".")):
         if (child / CAMPAIGN_FILE).is_file():
             found.append(read_campaign(child))
         elif _is_run(child):
-            found.append(read_run(child))
+            found.append(read_run_or_fleet(child))
         else:
             runs = [read_run(g, controller=g.name) for g in sorted(child.iterdir()) if g.is_dir() and _is_run(g)]
             if runs:

@@ -22,6 +22,8 @@ TRACE_FILE = "trace.npz"
 #: ``omnisim optimal`` beside an ``omnisim run`` without ``--optimal`` keeps it.
 OPTIMAL_FILE = "optimal.json"
 RUN_FILES = (METRICS_FILE, RECORDING_FILE, TRACE_FILE)
+#: With several vehicles, each vehicle's own metrics.json and trace.npz: ``DIR/<name>/vehicles/<vehicle>/``.
+VEHICLES_DIR = "vehicles"
 
 
 def metrics_json(metrics: dict[str, Any]) -> str:
@@ -35,10 +37,20 @@ def run_dir(out: Path, name: str) -> Path:
 
 
 def clear_run(folder: Path) -> None:
-    """Remove the results of an earlier run from ``folder`` (metrics.json, recording.rrd, trace.npz; nothing else)."""
+    """Remove the results of an earlier run from ``folder`` (metrics.json, recording.rrd, trace.npz, and those of
+    its vehicles in ``vehicles/<name>/``; nothing else)."""
     for name in RUN_FILES:
         with contextlib.suppress(FileNotFoundError, NotADirectoryError):
             (folder / name).unlink()
+    vehicles = folder / VEHICLES_DIR
+    if vehicles.is_dir() and not vehicles.is_symlink():
+        for sub in vehicles.iterdir():
+            if sub.is_dir() and not sub.is_symlink():
+                clear_run(sub)
+                with contextlib.suppress(OSError):
+                    sub.rmdir()  # only if empty
+        with contextlib.suppress(OSError):
+            vehicles.rmdir()
 
 
 def discard_run(folder: Path) -> None:
@@ -55,5 +67,27 @@ def discard_run(folder: Path) -> None:
         if temporary or (not finished and entry.name in RUN_FILES):
             with contextlib.suppress(OSError):
                 entry.unlink()
+    vehicles = folder / VEHICLES_DIR
+    if vehicles.is_dir() and not vehicles.is_symlink():
+        for sub in vehicles.iterdir():
+            if sub.is_dir() and not sub.is_symlink():
+                discard_run(sub)
+        with contextlib.suppress(OSError):
+            vehicles.rmdir()
     with contextlib.suppress(OSError):
         folder.rmdir()  # only if empty
+
+
+def write_vehicle(folder: Path, result: Any, member: Any, trace: bool) -> None:
+    """One vehicle's files of a run with several: ``folder/vehicles/<name>/metrics.json`` (its own document, its
+    ``scenario`` the run's name and ``vehicle_name`` its own) and, with ``trace``, its ``trace.npz``."""
+    from omnisim.atomic import atomic_write, atomic_write_text
+    from omnisim.runs.trace_file import write_trace
+
+    name = member.scenario.name
+    sub = folder / VEHICLES_DIR / name
+    sub.mkdir(parents=True, exist_ok=True)
+    if trace:
+        atomic_write(sub / TRACE_FILE, lambda tmp: write_trace(member, tmp))
+    doc = {**member.metrics, "scenario": result.scenario.name, "vehicle_name": name}
+    atomic_write_text(sub / METRICS_FILE, metrics_json(doc))
