@@ -352,3 +352,26 @@ def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path,
     done = subprocess.run([*run[:-2], "-q"], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert done.returncode == 0, done.stderr  # the default 30 s: at its goal
     assert not (out / "pair" / "vehicles").exists() and (out / "pair" / "metrics.json").is_file()
+
+
+def test_a_range_scanner_sees_the_other_vehicle_where_it_is(code: Path) -> None:
+    from omnisim.physics.platform import load_platform
+
+    watcher = _held(code, penalty={"c": 1.0, "epsilon": 1.0})
+    perception = {"source": "rangefinder", "rays": 180, "fov": 2 * math.pi, "range": 5.0, "rate": 20.0}
+    sc = _fleet(code, [watcher, _passer(2.6)], duration=5.0, perception=perception)
+    result = run_scenario(sc, "physics")
+    log = result.fleet[0].physics.info["scan_log"]
+    passer = result.fleet[1].physics
+    reach = load_platform("omni3").reach
+    seen = 0
+    for t, points in zip(log["t"], log["points"], strict=True):
+        hits = points[np.isfinite(points).all(axis=1)]
+        if not hits.shape[0]:
+            continue
+        k = int(np.argmin(np.abs(passer.t - t)))
+        seen += 1
+        # no obstacle and no other platform: every hit is on the passer, within its reach of its chassis
+        assert np.all(np.hypot(*(hits - passer.q[k, :2]).T) <= reach + 1e-6), t
+    assert seen >= 10  # it was seen for at least half a second
+    assert result.metrics["vehicles"]["held"]["physics"]["clipped_commands"] == 0

@@ -7,7 +7,9 @@ the obstacles (the MuJoCo field of its own sides on the physics, as a single veh
 the twin) followed by those of every other vehicle's disc where that vehicle is now, with its velocity
 (:mod:`omnisim.core.fleet`; on the physics its measured pose and rate, on the twin its ideal ones), within the
 penalty's reach ε, and ``ControlInput.obstacles`` lists those discs after the obstacles. Without a penalty a vehicle
-sees neither (law (7) avoids nothing). Its command is held until its next instant.
+sees neither (law (7) avoids nothing). With ``perception.source: rangefinder`` each vehicle's own range scanner
+(:mod:`omnisim.physics.rangefinder`) sees the other vehicles' geoms as it sees obstacles, and the physics adds no
+discs. Its command is held until its next instant.
 
 The physics loop is the direct loop of :mod:`omnisim.runs.physics_loop` for each vehicle (sensor noise, latency and
 rate per vehicle, seeded by the scenario's seed and the vehicle's index), its contact flag set by a contact with an
@@ -22,6 +24,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -32,6 +35,7 @@ from omnisim.core.fleet import fleet_constraints, outline_radius, vehicle_discs
 from omnisim.core.held_twin import held_step
 from omnisim.core.kinematics import jacobian, pose_rates
 from omnisim.core.moving_field import constraints_at
+from omnisim.core.scan_field import ScanField
 from omnisim.core.sensing import PoseSensor
 from omnisim.core.trace import Trace, TraceBuilder, sample_times
 from omnisim.core.vehicle import VehicleGeometry
@@ -39,6 +43,7 @@ from omnisim.physics.fleet_world import FleetWorld
 from omnisim.physics.overrides import PhysicsOverrides
 from omnisim.runs import build
 from omnisim.runs.fleet_scenario import FleetScenario
+from omnisim.runs.physics_loop import MAX_LOGGED_SCANS
 from omnisim.runs.scenario import Scenario
 
 #: Added to the scenario's seed, times the vehicle's index, for each vehicle's pose-sensor generator.
@@ -69,10 +74,13 @@ class _Agent:
         return self.k * self.every
 
 
-def _agent(sc: Scenario, geometry: VehicleGeometry, believed: VehicleGeometry, n_obs: int, others: int) -> _Agent:
+def _agent(
+    sc: Scenario, geometry: VehicleGeometry, believed: VehicleGeometry, n_obs: int, others: int, discs: bool = True
+) -> _Agent:
+    """One vehicle's loop state; ``discs``: it sees the others as discs (not with a range scanner: it scans them)."""
     spec = sc.spec
     times = sample_times(spec.simulation.duration, spec.controller.rate)
-    reach = sc.epsilon or 0.0
+    reach = (sc.epsilon or 0.0) if discs else 0.0
     n_con = n_obs + (geometry.n_sides * others if reach > 0 else 0)
     driver = ControllerDriver(
         build.controller(sc, believed),
@@ -86,6 +94,41 @@ def _agent(sc: Scenario, geometry: VehicleGeometry, believed: VehicleGeometry, n
     rows = TraceBuilder(times, geometry.n_wheels, n_con, extra={"wheel_speed": (geometry.n_wheels,)})
     radius = outline_radius(sc.outline_geometry)  # the hull with controller.outline: hull
     return _Agent(sc, geometry, driver, rows, times, sc.steps_per_control, radius, reach)
+
+
+class _Scanner:
+    """A vehicle's range scanner (or none): a scan at the first control instant of each scan period, fed to its
+    scan field, the scans kept for the recording (as :mod:`omnisim.runs.physics_loop` does for one vehicle)."""
+
+    def __init__(self, scanner: Any, field: Any, rate: float) -> None:
+        self.scanner, self.rate = scanner, rate
+        self.field = field if isinstance(field, ScanField) else None
+        self.last, self.count, self.scan, self.log = -1, 0, None, []
+
+    def due(self, t: float, q: np.ndarray) -> Any:
+        if self.scanner is None:
+            return None
+        if (due := math.floor(t * self.rate + 1e-9)) != self.last:
+            self.last, self.count = due, self.count + 1
+            self.scan = self.scanner.scan(t, q)
+            if len(self.log) < MAX_LOGGED_SCANS:
+                self.log.append(self.scan)
+            if self.field is not None:
+                self.field.update(self.scan)
+        return self.scan
+
+    def info(self) -> dict[str, object]:
+        if self.scanner is None:
+            return {}
+        rays, log = self.scanner.rays, self.log
+        return {
+            "perception": {"source": "rangefinder", "scans": self.count, "rays": rays},
+            "scan_log": {
+                "t": np.array([sc.t for sc in log]),
+                "origin": np.array([sc.origin for sc in log]).reshape(-1, 2),
+                "points": np.array([sc.points for sc in log], dtype=np.float32).reshape(-1, rays, 2),
+            },
+        }
 
 
 def _discs(agents: list[_Agent], me: int, poses: list[np.ndarray], rates: list[np.ndarray]) -> tuple:
@@ -136,13 +179,15 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
         PhysicsOverrides(**spec.physics.model_dump()),
         fleet.obstacle_track if fleet.moving else None,
     )
-    agents, fields, sensors, scales = [], [], [], []
+    agents, fields, sensors, scales, scanners = [], [], [], [], []
     noise = np.array([spec.noise.position, spec.noise.position, spec.noise.heading])
     for i, (m, view) in enumerate(zip(members, world.views, strict=True)):
         believed = believed_geometry(view.geometry, **spec.calibration.model_dump())
         field = build.physics_field(m, view)
         fields.append(field)
-        agents.append(_agent(m, view.geometry, believed, field.n_constraints if field else 0, len(members) - 1))
+        scanners.append(_Scanner(build.rangefinder(m, view), field, spec.perception.rate))
+        n_obs = field.n_constraints if field else 0
+        agents.append(_agent(m, view.geometry, believed, n_obs, len(members) - 1, discs=not m.rangefinder))
         rng = np.random.default_rng(spec.seed + VEHICLE_SEED_STREAM * i)
         sensors.append(PoseSensor(agents[-1].times, spec.sensing.latency, spec.sensing.rate, noise, rng))
         scales.append(rim_speed_scale(spec.calibration.wheel_radius))
@@ -177,12 +222,13 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
             a = agents[i]
             t = float(a.times[a.k])
             q_meas = sensors[i](a.rows.q, a.k)
+            scan = scanners[i].due(t, q_meas)  # with a range scanner: the latest scan, the other vehicles in it
             obs = fields[i].evaluate(q_meas) if fields[i] is not None else None
             discs = _discs(agents, i, qs, rates)
             con = fleet_constraints(a.geometry, q_meas, obs, discs, a.reach)
             if error is None:
                 try:
-                    a.u, out = a.driver.command(a.k, q_meas, a.rows.qdot[a.k], con, None, discs)
+                    a.u, out = a.driver.command(a.k, q_meas, a.rows.qdot[a.k], con, scan, discs)
                 except ControllerFailure as exc:
                     error = f"{exc} (vehicle {fleet.vehicle_names[i]!r}, physics)"
                     out = a.driver.yardstick(q_meas, t, con)
@@ -194,13 +240,13 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
     if timings is not None:
         timings.update(setup=loop_started - started, loop=time.perf_counter() - loop_started)
     traces = []
-    for a in agents:
+    for a, scanner in zip(agents, scanners, strict=True):
         wheel = a.rows.extra["wheel_speed"]
         radii = a.geometry.wheel_radii
         wheel *= a.geometry.wheel_radius if np.ptp(radii) == 0.0 else radii
         n = max(a.k, 1)
         extra = {"velocity_error": a.rows.qdot[:n] - pose_rates(a.geometry, a.rows.q[:n, 2], a.rows.u[:n])}
-        traces.append(_finish(a, "physics", {"steps": step}, error, extra))
+        traces.append(_finish(a, "physics", {"steps": step, **scanner.info()}, error, extra))
     return traces, world
 
 

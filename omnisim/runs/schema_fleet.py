@@ -4,7 +4,7 @@
 refused, naming the key. The vehicles' names are unique. What each vehicle's own keys must satisfy (its gains, its
 rate dividing the physics rate, its start clear of the obstacles) is checked on the scenario of that vehicle alone
 (:mod:`omnisim.runs.fleet_scenario`). What a fleet does not support yet is refused here, in one line: the reference
-loop and a range scanner (see docs/design.md, "Several vehicles").
+loop (see docs/design.md, "Several vehicles").
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ def check_fleet(spec: Any, where: str) -> Any:
 
     Raises:
         ScenarioError: a replaced key given beside ``vehicles``, two vehicles of one name, or a fleet option that is
-            not supported (the reference loop, a range scanner).
+            not supported (the reference loop).
     """
     given = [k for k in REPLACED if k in spec.model_fields_set]
     if given:
@@ -42,8 +42,4 @@ def check_fleet(spec: Any, where: str) -> Any:
                 f"{where}: key 'vehicles[{i}].controller.loop': {entry.controller.loop!r}: several vehicles run "
                 "the direct loop only"
             )
-    if spec.perception.source != "map":
-        raise ScenarioError(
-            f"{where}: key 'perception.source': {spec.perception.source!r}: several vehicles see the map only"
-        )
     return spec
