@@ -21,22 +21,15 @@ from omnisim.core.fleet import outline_distance, outline_radius
 from omnisim.errors import ScenarioError
 from omnisim.runs.loading import scenario_from_mapping
 from omnisim.runs.runner import run_scenario
+from tests.test_moving import HOLD  # the held controller of the moving-obstacle tests
 
-CONTROLLERS = '''
-import numpy as np
+# test_moving's Hold (zero rim speeds), and a watcher of the last circle it is given (the other vehicle's disc)
+CONTROLLERS = (
+    HOLD
+    + '''
 
-class Hold:
-    """Zero rim speeds: the vehicle stays where it is."""
-
-    def __init__(self, geometry, goal, u_max):
-        self.n = geometry.n_wheels
-
-    def __call__(self, obs):
-        return np.zeros(self.n)
-
-
-class Watch(Hold):
-    """Zero rim speeds; reports the last circle it was given (the other vehicle's disc)."""
+class WatchLast(Hold):
+    """Zero rim speeds; reports the last circle it was given and how many it was given."""
 
     diagnostics = None
 
@@ -46,6 +39,7 @@ class Watch(Hold):
                             "r": c.radius, "n": len(obs.obstacles)}
         return np.zeros(self.n)
 '''
+)
 
 LAW7 = {"gains": [8.0, 10.0, 10.0]}
 
@@ -231,7 +225,7 @@ def test_a_vehicle_driven_through_another_collides(code: Path) -> None:
 
 
 def test_each_vehicle_sees_the_other_as_its_disc_where_it_is_now(code: Path) -> None:
-    watcher = _held(code, "Watch", penalty={"c": 1.0, "epsilon": 3.0})
+    watcher = _held(code, "WatchLast", penalty={"c": 1.0, "epsilon": 3.0})
     passer = _passer(3.0, {**LAW7, "rate": 50.0})  # at its own rate: half the watcher's
     sc = _fleet(code, [watcher, passer], duration=4.0)
     result = run_scenario(sc, "both")
