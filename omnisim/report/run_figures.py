@@ -171,3 +171,32 @@ def run_figures(run: Run) -> list[Figure]:
     """Every figure of a run, in the paper's order."""
     drawn = [trajectory(run), errors(run), controls(run), lyapunov(run), clearance(run), tracking(run)]
     return [f for f in drawn if f is not None]
+
+
+def fleet_trajectory(runs: list[Run], title: str) -> Figure:
+    """Every vehicle of a run with several on one floor: each one's physics path (solid) and twin path (dashed) in
+    its own colour, its outline at the start (solid) and at the goal (dotted), the obstacles (grey)."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(WIDTH, WIDTH * 0.8))
+    first = runs[0].arrays
+    for x, y, r in first["obstacles"]:
+        ax.add_patch(plt.Circle((x, y), r, color="0.55", alpha=0.8, lw=0))
+    palette = plt.get_cmap("tab10")
+    for i, run in enumerate(runs):
+        a, color = run.arrays, palette(i % 10)
+        for mode in run.modes():
+            path = stride(a[f"{mode}.q"][:, :2])
+            label = f"{run.controller} ({LABELS[mode]})"
+            ax.plot(path[:, 0], path[:, 1], STYLES[mode], color=color, lw=1.2, label=label)
+        for pose, ls in ((a["start"], "-"), (a["goal"], ":")):
+            loop = placed(a["outline"], pose)
+            ax.plot(loop[:, 0], loop[:, 1], color=color, lw=0.9, ls=ls)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{title}: every vehicle")
+    _legend(ax)
+    caption = (
+        "Every vehicle's path, physics solid and twin dashed; its outline at the start (solid) and the goal (dotted)."
+    )
+    return caption, svg_uri(fig)

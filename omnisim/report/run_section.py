@@ -11,7 +11,7 @@ from typing import Any
 
 from omnisim.report.ensemble_figures import ensemble_figures
 from omnisim.report.page import esc, figures, num, table, verdict
-from omnisim.report.run_figures import run_figures
+from omnisim.report.run_figures import fleet_trajectory, run_figures
 from omnisim.report.sources import Group, Run
 
 #: The rows of the metrics table: a mode block's keys, in the contract's order, with their units.
@@ -94,7 +94,10 @@ def comparison(group: Group) -> str:
         "min clearance [m]",
     ]
     head += ["max |u| [m/s]", "max tracking error [m]", "wall [s]"]
-    return f"<h3>{esc(group.name)}: the {group.kind}s compared</h3>" + table(head, rows, raw=True)
+    html = f"<h3>{esc(group.name)}: the {group.kind}s compared</h3>" + table(head, rows, raw=True)
+    if group.kind == "vehicle":  # several vehicles on one floor: all of them in one figure
+        html += figures([fleet_trajectory(group.runs, group.name)])
+    return html
 
 
 def _expectations(m: dict[str, Any]) -> str:
