@@ -2,6 +2,11 @@
 
 import sys
 
-from omnisim.cli import main
+try:
+    from omnisim.cli import main
+except KeyboardInterrupt:  # Ctrl-C while Python imports the command line, before its own handling is set up
+    words = [a for a in sys.argv[1:2] if not a.startswith("-")]
+    sys.stderr.write(" ".join(["omnisim", *words]) + ": interrupted\n")
+    sys.exit(130)
 
 sys.exit(main())
