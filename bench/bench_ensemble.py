@@ -52,8 +52,15 @@ def _wall(args: list[str], out: Path) -> float:
     return time.perf_counter() - started
 
 
-def measure(runs: int = 16, duration: float = 4.0, repeats: int = 3) -> dict[str, Any]:
-    """Whole-process wall times [s] (medians of ``repeats``) and their ratios."""
+#: The commands timed, in turn.
+CONFIGS = ("seq", "ensemble -j 1", "ensemble -j 2", "files -j 2")
+
+
+def measure(
+    runs: int = 16, duration: float = 4.0, repeats: int = 3, configs: tuple[str, ...] = CONFIGS
+) -> dict[str, Any]:
+    """Whole-process wall times [s] (medians of ``repeats``) of ``configs`` (default all four) and their ratios
+    (those whose two sides were timed)."""
     doc = read_document(P1)
     doc = {
         **doc,
@@ -72,23 +79,26 @@ def measure(runs: int = 16, duration: float = 4.0, repeats: int = 3) -> dict[str
             path = folder / f"m{k:02d}.yaml"
             path.write_text(yaml.safe_dump({**member, "name": f"m{k:02d}"}), encoding="utf-8")
             files.append(str(path))
-        walls: dict[str, list[float]] = {"seq": [], "ensemble -j 1": [], "ensemble -j 2": [], "files -j 2": []}
+        commands = {
+            "seq": [*files, "-j", "1"],
+            "ensemble -j 1": [str(base), "--ensemble", str(runs), "-j", "1"],
+            "ensemble -j 2": [str(base), "--ensemble", str(runs), "-j", "2"],
+            "files -j 2": [*files, "-j", "2"],
+        }
+        walls: dict[str, list[float]] = {name: [] for name in CONFIGS if name in configs}
         for r in range(repeats):
-            walls["seq"].append(_wall([*files, "-j", "1"], folder / f"seq{r}"))
-            walls["ensemble -j 1"].append(_wall([str(base), "--ensemble", str(runs), "-j", "1"], folder / f"e1{r}"))
-            walls["ensemble -j 2"].append(_wall([str(base), "--ensemble", str(runs), "-j", "2"], folder / f"e2{r}"))
-            walls["files -j 2"].append(_wall([*files, "-j", "2"], folder / f"f2{r}"))
+            for k, name in enumerate(walls):
+                walls[name].append(_wall(commands[name], folder / f"c{k}-{r}"))
     med = {k: statistics.median(v) for k, v in walls.items()}
-    return {
-        "runs": runs,
-        "duration": duration,
-        "repeats": repeats,
-        "cpus": os.cpu_count(),
-        "wall": med,
-        "ensemble_j1_over_seq": med["ensemble -j 1"] / med["seq"],
-        "seq_over_ensemble_j2": med["seq"] / med["ensemble -j 2"],
-        "ensemble_j2_over_files_j2": med["ensemble -j 2"] / med["files -j 2"],
-    }
+    out: dict[str, Any] = {"runs": runs, "duration": duration, "repeats": repeats, "cpus": os.cpu_count(), "wall": med}
+    for key, (a, b) in {
+        "ensemble_j1_over_seq": ("ensemble -j 1", "seq"),
+        "seq_over_ensemble_j2": ("seq", "ensemble -j 2"),
+        "ensemble_j2_over_files_j2": ("ensemble -j 2", "files -j 2"),
+    }.items():
+        if a in med and b in med:
+            out[key] = med[a] / med[b]
+    return out
 
 
 def main() -> None:

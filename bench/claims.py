@@ -1,16 +1,25 @@
 """The README's figures, written from ensembles and checked against this machine (``python3 dev.py claims``).
 
 A physics figure of omnisim is a distribution (docs/design.md, section 6, ``ensemble``): this command runs the paper
-suite as ensembles (``omnisim run scenarios/paper/*.yaml --ensemble 16``; and 8 members of it in the reference loop
-with the reference-loop example) and writes the README's tables (``claims:paper``, ``claims:reference``) between
-their markers, each figure as its median with [p05, p95], with the environment that produced
-it (:mod:`omnisim.provenance`). ``--check`` writes nothing: it runs the ensembles here and exits 1 when a median
-in the README lies outside this machine's ensemble range [min, max] (widened by half a unit of the printed last
-digit), or when the README says every member passed and here one did not (or the other way round).
+suite as ensembles (``omnisim run scenarios/paper/*.yaml --ensemble 16 --optimal``; and 8 members of it in the
+reference loop with the reference-loop example) and writes the README's tables between their markers, each figure
+as its median with [p05, p95], with the environment that produced it (:mod:`omnisim.provenance`):
 
-    python bench/claims.py                 # run the ensembles, write the README's tables
+- ``paper``, ``reference``: the paper suite in the direct and in the reference loop;
+- ``cbf``: law (11) against the CBF-QP filter of ``examples/controllers/cbf_qp.py`` (8 members each,
+  :mod:`claims_tables`);
+- ``optimal``: T* (one deterministic solve per scenario) and the time to goal over T* of the paper ensembles;
+- ``bench``: the benchmarks' ratios, measured side by side (:mod:`claims_bench`).
+
+``--check`` writes nothing: it measures here and exits 1 when a median in the README lies outside this machine's
+ensemble range [min, max] (widened by half a unit of the printed last digit), when the README says every member
+passed and here one did not (or the other way round), when T* moved by more than 0.1 %, or when a benchmark ratio
+lies outside its tolerance band (or the benchmark table was edited by hand).
+
+    python bench/claims.py                 # run the ensembles and benchmarks, write the README's tables
     python bench/claims.py --check         # run them, compare with the README (exit 1 on a figure outside)
     python bench/claims.py --check --quick # the quick subset: papers 1 and 2, 2 members each
+    python bench/claims.py --table cbf     # one table (paper, reference, cbf, optimal, bench)
     python bench/claims.py --table reference --from DIR  # one table, from an `omnisim run --ensemble` in DIR
 
 Exit status: 0 done (or every figure checked holds), 1 a figure does not hold here, 2 bad input (no markers).
@@ -19,10 +28,7 @@ Exit status: 0 done (or every figure checked holds), 1 a figure does not hold he
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import re
-import subprocess
 import sys
 import tempfile
 from collections.abc import Sequence
@@ -30,9 +36,28 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
-PAPER = tuple(sorted(str(p) for p in (ROOT / "scenarios" / "paper").glob("*.yaml")))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import claims_bench
+import claims_tables
+from claims_common import (
+    CELL,
+    PAPER,
+    README,
+    ROOT,
+    Ensemble,
+    cell,
+    check_cell,
+    environment,
+    markers,
+    read_ensembles,
+    replace,
+    rows,
+    run_ensembles,
+    span,
+)
+
+__all__ = ["CELL", "QUICK", "TABLES", "Ensemble", "Table", "check", "main", "readme_rows", "replace_block", "table"]
 #: A table's figure columns: header, (mode block, figure key), printed decimals.
 COLUMNS = (
     ("twin t_goal [s]", ("kinematic", "time_to_goal"), 2),
@@ -42,79 +67,76 @@ COLUMNS = (
 )
 
 
+class Runner:
+    """The ensembles of one invocation, each run once (tables that share one, ``paper`` and ``optimal``, share its
+    folder), under one temporary folder."""
+
+    def __init__(self, root: Path, jobs: int, runs: int | None) -> None:
+        self.root, self.jobs, self.runs = root, jobs, runs
+        self._done: dict[tuple[Any, ...], list[Ensemble]] = {}
+
+    def ensembles(self, paths: Sequence[str], flags: Sequence[str], runs: int) -> list[Ensemble]:
+        runs = self.runs or runs
+        key = (tuple(paths), tuple(flags), runs)
+        if key not in self._done:
+            out = self.root / f"ensembles-{len(self._done)}"
+            run_ensembles(paths, flags, runs, self.jobs, out)
+            self._done[key] = read_ensembles(out)
+        return self._done[key]
+
+
 @dataclass(frozen=True)
 class Table:
-    """One README table written from ensembles: its marker name, the scenarios, ``omnisim run``'s extra flags, the
-    members per ensemble and the figure columns."""
+    """One README table written from ensembles: its marker name, the scenarios, ``omnisim run``'s extra flags
+    (``extra``: flags that change no figure of the table, not printed), the members per ensemble and the figure
+    columns."""
 
     key: str
     paths: tuple[str, ...]
     flags: tuple[str, ...]
     runs: int
     columns: tuple[tuple[str, tuple[str, str], int], ...] = COLUMNS
+    extra: tuple[str, ...] = ()
 
     @property
     def begin(self) -> str:
-        return (
-            f"<!-- claims:{self.key} begin: written by `python3 dev.py claims`, checked by `python3 dev.py claims "
-            "--check` -->"
-        )
+        return markers(self.key)[0]
 
     @property
     def end(self) -> str:
-        return f"<!-- claims:{self.key} end -->"
+        return markers(self.key)[1]
+
+    def measure(self, runner: Runner) -> list[Ensemble]:
+        return runner.ensembles(self.paths, (*self.flags, *self.extra), self.runs)
+
+    def load(self, folder: Path) -> list[Ensemble]:
+        return read_ensembles(folder)
+
+    def render(self, ensembles: Sequence[Ensemble]) -> str:
+        return table(ensembles, self)
+
+    def check(self, text: str, ensembles: Sequence[Ensemble]) -> list[str]:
+        return check(text, ensembles, self)
+
+    def validate(self, text: str, where: str) -> None:
+        span(text, self.key, where)
 
 
-#: The README's tables: the paper suite (16 members) and the paper suite in the reference loop with the
-#: reference-loop example (8 members).
-TABLES = {
-    "paper": Table("paper", PAPER, (), 16),
+#: The README's tables: the paper suite (16 members; T* solved beside, for the ``optimal`` table), the paper suite
+#: in the reference loop with the reference-loop example (8 members), CBF-QP against law (11), T*, the benchmarks.
+TABLES: dict[str, Any] = {
+    "paper": Table("paper", PAPER, (), 16, extra=("--optimal",)),
     "reference": Table(
         "reference", (*PAPER, str(ROOT / "scenarios" / "examples" / "reference-loop.yaml")), ("--loop", "reference"), 8
     ),
+    "cbf": claims_tables.CBF,
+    "optimal": claims_tables.OPTIMAL,
+    "bench": claims_bench.BENCH,
 }
 #: The quick subset (the test's): two robust rows of the paper table, 2 members each.
 QUICK = Table("paper", tuple(p for p in PAPER if Path(p).stem.startswith(("1-", "2-"))), (), 2)
 #: The first table's markers (kept as names: tests and docs use them).
 BEGIN, END = TABLES["paper"].begin, TABLES["paper"].end
-_CELL = re.compile(r"^(-?\d+(?:\.\d+)?) \[(-?\d+(?:\.\d+)?), (-?\d+(?:\.\d+)?)\]$")
-
-
-@dataclass(frozen=True)
-class Ensemble:
-    """One scenario's ensemble block and the provenance of its nominal run."""
-
-    scenario: str
-    block: dict[str, Any]
-    provenance: dict[str, Any]
-
-
-def run_ensembles(spec: Table, runs: int, jobs: int, out: Path) -> None:
-    """``omnisim run PATHS [FLAGS] --ensemble RUNS -j JOBS --no-record --out OUT`` (exit 0 or 1: a run that failed
-    its expectations is a figure, not an error)."""
-    cmd = [sys.executable, "-m", "omnisim", "run", *spec.paths, *spec.flags, "--ensemble", str(runs), "-j", str(jobs)]
-    cmd += ["--no-record", "--out", str(out), "-q"]
-    env = os.environ | {"OMNISIM_NO_PROGRESS": "1", "PYTHONPATH": str(ROOT)}
-    done = subprocess.run(cmd, env=env, timeout=3600, check=False)
-    if done.returncode not in (0, 1):
-        raise SystemExit(f"claims: {' '.join(cmd)} ended with exit status {done.returncode}")
-
-
-def read_ensembles(folder: Path) -> list[Ensemble]:
-    """Every run folder of ``folder`` whose metrics.json has an ensemble block, by scenario name."""
-    found = []
-    for metrics in sorted(folder.glob("*/metrics.json")):
-        doc = json.loads(metrics.read_text(encoding="utf-8"))
-        if doc.get("ensemble"):
-            found.append(Ensemble(doc["scenario"], doc["ensemble"], doc.get("provenance") or {}))
-    return found
-
-
-def _cell(block: dict[str, Any], mode: str, key: str, decimals: int) -> str:
-    fig = (block.get(mode) or {}).get(key)
-    if not fig:
-        return "–"
-    return f"{fig['median']:.{decimals}f} [{fig['p05']:.{decimals}f}, {fig['p95']:.{decimals}f}]"
 
 
 def table(ensembles: Sequence[Ensemble], spec: Table = TABLES["paper"]) -> str:
@@ -125,7 +147,7 @@ def table(ensembles: Sequence[Ensemble], spec: Table = TABLES["paper"]) -> str:
         flags = [
             f"{k} ({m})" for m in ("physics", "kinematic") for k in (e.block.get(m) or {}).get("sensitive_figures", ())
         ]
-        cells = [_cell(e.block, mode, key, d) for _, (mode, key), d in spec.columns]
+        cells = [cell((e.block.get(mode) or {}).get(key), d) for _, (mode, key), d in spec.columns]
         sensitive = ("**yes**: " + ", ".join(flags)) if e.block["sensitive"] else "no"
         lines.append(
             f"| {e.scenario} | {e.block['members_passed']}/{e.block['runs']} | "
@@ -133,52 +155,28 @@ def table(ensembles: Sequence[Ensemble], spec: Table = TABLES["paper"]) -> str:
             + f" | {sensitive} |"
         )
     if ensembles:
-        p, pert = ensembles[0].provenance, ensembles[0].block["perturbation"]
-        dx, dy, dth = (1000 * v for v in pert["start"])
-        lines += [
-            "",
-            f"Medians and [p05, p95] of {ensembles[0].block['runs']} members each (the file's start, and starts moved "
-            f"uniformly by up to {dx:g} mm, {dy:g} mm, {dth:g} mrad, seed {pert['seed']}), measured with MuJoCo "
-            f"{p.get('mujoco')}, NumPy {p.get('numpy')}, Python {p.get('python')} on {p.get('cpu')} "
-            f"(omnisim {p.get('omnisim')}{', ' + p['git_commit'][:10] if p.get('git_commit') else ''}). A figure is "
-            f"sensitive when its p95 − p05 exceeds {100 * ensembles[0].block['sensitive_fraction']:g} % of its median "
-            "or the verdict differs between members." + (f" Runs with `{' '.join(spec.flags)}`." if spec.flags else ""),
-        ]
+        lines += ["", environment(ensembles, spec.flags)]
     lines.append(spec.end)
     return "\n".join(lines)
 
 
-def _span(text: str, spec: Table, where: str) -> tuple[int, int]:
-    start, end = text.find(spec.begin), text.find(spec.end)
-    if start < 0 or end < start:
-        raise ValueError(f"{where}: no claims markers ({spec.begin!r} ... {spec.end!r})")
-    return start, end
-
-
 def replace_block(text: str, block: str, where: str = "README.md", spec: Table = TABLES["paper"]) -> str:
     """``text`` with the part between the table's markers (markers included) replaced by ``block``."""
-    start, end = _span(text, spec, where)
-    return text[:start] + block + text[end + len(spec.end) :]
+    return replace(text, spec.key, block, where)
 
 
 def readme_rows(text: str, where: str = "README.md", spec: Table = TABLES["paper"]) -> dict[str, list[str]]:
     """The rows of the README's block: scenario -> its cells (members passed, then the figure columns)."""
-    start, end = _span(text, spec, where)
-    rows = {}
-    for line in text[start:end].splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if line.startswith("| ") and len(cells) == 3 + len(spec.columns) and cells[0] != "scenario":
-            rows[cells[0]] = cells[1:-1]
-    return rows
+    return {k: v[:-1] for k, v in rows(text, spec.key, 3 + len(spec.columns), where).items()}
 
 
 def check(text: str, ensembles: Sequence[Ensemble], spec: Table = TABLES["paper"]) -> list[str]:
     """The README's figures that do not hold here: a median outside this machine's [min, max] (± half a printed
     unit), a verdict that differs; one line each. A scenario of the README not measured here is not checked."""
-    rows = readme_rows(text, spec=spec)
+    found = readme_rows(text, spec=spec)
     problems = []
     for e in ensembles:
-        cells = rows.get(e.scenario)
+        cells = found.get(e.scenario)
         if cells is None:
             problems.append(f"{spec.key}: {e.scenario}: not in the README's table")
             continue
@@ -186,23 +184,10 @@ def check(text: str, ensembles: Sequence[Ensemble], spec: Table = TABLES["paper"
         here = f"{e.block['members_passed']}/{e.block['runs']}"
         if (passed == total) != (e.block["members_passed"] == e.block["runs"]):
             problems.append(f"{spec.key}: {e.scenario}: README says {cells[0]} members passed, here {here}")
-        for (header, (mode, key), decimals), cell in zip(spec.columns, cells[1:], strict=True):
-            fig = (e.block.get(mode) or {}).get(key)
-            match = _CELL.match(cell)
-            if match is None or fig is None:
-                if (match is None) != (fig is None):
-                    problems.append(
-                        f"{spec.key}: {e.scenario}: {header}: README {cell!r}, "
-                        f"here {_cell(e.block, mode, key, decimals)!r}"
-                    )
-                continue
-            median, half = float(match.group(1)), 0.5 * 10.0**-decimals
-            if not fig["min"] - half <= median <= fig["max"] + half:
-                problems.append(
-                    f"{spec.key}: {e.scenario}: {header}: README median {cell.split()[0]} lies outside this "
-                    f"machine's range [{fig['min']:.{decimals + 2}f}, {fig['max']:.{decimals + 2}f}] "
-                    f"({e.block['runs']} members)"
-                )
+        for (header, (mode, key), decimals), text_cell in zip(spec.columns, cells[1:], strict=True):
+            why = check_cell(text_cell, (e.block.get(mode) or {}).get(key), decimals)
+            if why:
+                problems.append(f"{spec.key}: {e.scenario}: {header}: {why} ({e.block['runs']} members)")
     return problems
 
 
@@ -212,7 +197,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="the quick subset (papers 1 and 2, 2 members)")
     parser.add_argument("--table", choices=(*TABLES, "all"), default="all", help="which table (default: all)")
     parser.add_argument(
-        "--from", dest="source", type=Path, default=None, metavar="DIR", help="ensembles already run (one --table)"
+        "--from", dest="source", type=Path, default=None, metavar="DIR", help="results already measured (one --table)"
     )
     parser.add_argument("--runs", type=int, default=None, metavar="N", help="members per ensemble")
     parser.add_argument("-j", "--jobs", type=int, default=min(2, os.cpu_count() or 1), metavar="N")
@@ -220,33 +205,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     specs = [QUICK] if args.quick else list(TABLES.values()) if args.table == "all" else [TABLES[args.table]]
     if args.source is not None and len(specs) != 1:
-        print("claims: --from DIR holds one table's ensembles: name it with --table", file=sys.stderr)
+        print("claims: --from DIR holds one table's results: name it with --table", file=sys.stderr)
         return 2
     try:
         text = args.readme.read_text(encoding="utf-8")
         for spec in specs:
-            readme_rows(text, str(args.readme), spec)
+            spec.validate(text, str(args.readme))
+        data = {spec.key: spec.load(args.source) for spec in specs} if args.source is not None else {}
     except (OSError, ValueError) as exc:
         print(f"claims: {exc}", file=sys.stderr)
         return 2
     problems: list[str] = []
-    for spec in specs:
-        if args.source is not None:
-            ensembles = read_ensembles(args.source)
-        else:
-            with tempfile.TemporaryDirectory(prefix="omnisim-claims-") as tmp:
-                run_ensembles(spec, args.runs or spec.runs, args.jobs, Path(tmp))
-                ensembles = read_ensembles(Path(tmp))
-        if not ensembles:
-            print(f"claims: {spec.key}: no ensemble results", file=sys.stderr)
-            return 2
-        if args.check:
-            found = check(text, ensembles, spec)
-            problems += found
-            print(f"claims: {spec.key}: {len(ensembles)} scenarios checked, {len(found)} figures do not hold here")
-        else:
-            text = replace_block(text, table(ensembles, spec), str(args.readme), spec)
-            print(f"claims: {args.readme}: the {spec.key} table written from {len(ensembles)} ensembles")
+    with tempfile.TemporaryDirectory(prefix="omnisim-claims-") as tmp:
+        runner = Runner(Path(tmp), args.jobs, args.runs)
+        for spec in specs:
+            measured = data[spec.key] if spec.key in data else spec.measure(runner)
+            if not measured:
+                print(f"claims: {spec.key}: no results", file=sys.stderr)
+                return 2
+            if args.check:
+                found = spec.check(text, measured)
+                problems += found
+                print(f"claims: {spec.key}: {len(measured)} rows checked, {len(found)} figures do not hold here")
+            else:
+                text = replace(text, spec.key, spec.render(measured), str(args.readme))
+                print(f"claims: {args.readme}: the {spec.key} table written from {len(measured)} rows")
     for line in problems:
         print(f"claims: {line}")
     if not args.check:
