@@ -7,8 +7,9 @@ as its median with [p05, p95], with the environment that produced it (:mod:`omni
 
 - ``paper``, ``reference``: the paper suite in the direct and in the reference loop;
 - ``cbf``: law (11) against the CBF-QP filter of ``examples/controllers/cbf_qp.py`` (8 members each,
-  :mod:`claims_tables`);
-- ``optimal``: T* (one deterministic solve per scenario) and the time to goal over T* of the paper ensembles;
+  :mod:`claims_cbf`);
+- ``optimal``, ``optimal-reference``: T* (one deterministic solve per scenario) and the time to goal over T* of
+  the paper ensembles, and of the reference loop tracking the twin or the time-optimal plan (:mod:`claims_optimal`);
 - ``bench``: the benchmarks' ratios, measured side by side (:mod:`claims_bench`).
 
 ``--check`` writes nothing: it measures here and exits 1 when a median in the README lies outside this machine's
@@ -19,7 +20,7 @@ lies outside its tolerance band (or the benchmark table was edited by hand).
     python bench/claims.py                 # run the ensembles and benchmarks, write the README's tables
     python bench/claims.py --check         # run them, compare with the README (exit 1 on a figure outside)
     python bench/claims.py --check --quick # the quick subset: papers 1 and 2, 2 members each
-    python bench/claims.py --table cbf     # one table (paper, reference, cbf, optimal, bench)
+    python bench/claims.py --table cbf     # one table (paper, reference, cbf, optimal, optimal-reference, bench)
     python bench/claims.py --table reference --from DIR  # one table, from an `omnisim run --ensemble` in DIR
 
 Exit status: 0 done (or every figure checked holds), 1 a figure does not hold here, 2 bad input (no markers).
@@ -39,12 +40,13 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import claims_bench
-import claims_tables
+import claims_cbf
+import claims_optimal
 from claims_common import (
     CELL,
     PAPER,
     README,
-    ROOT,
+    REFERENCE,
     Ensemble,
     cell,
     check_cell,
@@ -126,11 +128,10 @@ class Table:
 #: in the reference loop with the reference-loop example (8 members), CBF-QP against law (11), T*, the benchmarks.
 TABLES: dict[str, Any] = {
     "paper": Table("paper", PAPER, (), 16, extra=("--optimal",)),
-    "reference": Table(
-        "reference", (*PAPER, str(ROOT / "scenarios" / "examples" / "reference-loop.yaml")), ("--loop", "reference"), 8
-    ),
-    "cbf": claims_tables.CBF,
-    "optimal": claims_tables.OPTIMAL,
+    "reference": Table("reference", REFERENCE, ("--loop", "reference"), 8, extra=("--optimal",)),
+    "cbf": claims_cbf.CBF,
+    "optimal": claims_optimal.OPTIMAL,
+    "optimal-reference": claims_optimal.OPTIMAL_REFERENCE,
     "bench": claims_bench.BENCH,
 }
 #: The quick subset (the test's): two robust rows of the paper table, 2 members each.

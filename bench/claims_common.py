@@ -20,6 +20,8 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 PAPER = tuple(sorted(str(p) for p in (ROOT / "scenarios" / "paper").glob("*.yaml")))
+#: The reference table's scenarios: the paper suite and the reference-loop example.
+REFERENCE = (*PAPER, str(ROOT / "scenarios" / "examples" / "reference-loop.yaml"))
 CELL = re.compile(r"^(-?\d+(?:\.\d+)?) \[(-?\d+(?:\.\d+)?), (-?\d+(?:\.\d+)?)\]$")
 
 

@@ -15,7 +15,7 @@ _spec = importlib.util.spec_from_file_location("omnisim_bench_claims", ROOT / "b
 claims = importlib.util.module_from_spec(_spec)
 sys.modules[_spec.name] = claims  # (its dataclass looks its module up)
 _spec.loader.exec_module(claims)
-claims_tables, claims_bench = sys.modules["claims_tables"], sys.modules["claims_bench"]
+claims_cbf, claims_optimal, claims_bench = (sys.modules[m] for m in ("claims_cbf", "claims_optimal", "claims_bench"))
 
 
 def _fig(lo: float, mid: float, hi: float) -> dict:
@@ -131,21 +131,21 @@ def test_the_cbf_table_is_written_from_two_ensembles_and_a_moved_cell_or_a_conta
 def test_the_optimal_table_holds_t_star_to_its_tolerance_and_the_ratios_to_the_ensemble(tmp_path):
     optimal = {"time": 4.0, "success": True, "sides": ["left"]}
     _write_run(tmp_path / "runs", "p", t=(8.0, 10.0, 12.0), optimal=optimal)
-    ensembles = claims_tables.read_ensembles(tmp_path / "runs")
+    ensembles = claims_optimal.read_ensembles(tmp_path / "runs")
     text = claims.replace(
         f"{claims.markers('optimal')[0]}\n{claims.markers('optimal')[1]}",
         "optimal",
-        claims_tables.OPTIMAL.render(ensembles),
+        claims_optimal.OPTIMAL.render(ensembles),
     )
     assert "| p | 4.000 | left | 1.250 [1.250, 1.250] | 2.500 [2.000, 3.000] |" in text
-    assert claims_tables.OPTIMAL.check(text, ensembles) == []
+    assert claims_optimal.OPTIMAL.check(text, ensembles) == []
     moved = [claims.Ensemble("p", e.block, {}, {**optimal, "time": 4.02}) for e in ensembles]  # T* 0.5 % longer
-    problems = claims_tables.OPTIMAL.check(text, moved)  # T* and, over it, the twin's ratio (1.244) moved
+    problems = claims_optimal.OPTIMAL.check(text, moved)  # T* and, over it, the twin's ratio (1.244) moved
     assert problems[0] == "optimal: p: README T* 4.000 s, here 4.0200 s" and "twin / T*" in problems[1]
     sides = [claims.Ensemble("p", e.block, {}, {**optimal, "sides": ["right"]}) for e in ensembles]
-    assert claims_tables.OPTIMAL.check(text, sides) == ["optimal: p: README obstacle sides 'left', here 'right'"]
+    assert claims_optimal.OPTIMAL.check(text, sides) == ["optimal: p: README obstacle sides 'left', here 'right'"]
     far = text.replace("2.500 [2.000, 3.000]", "3.100 [2.000, 3.000]")  # physics 12.4 s > this ensemble's 12 s
-    assert claims_tables.OPTIMAL.check(far, ensembles)[0].startswith("optimal: p: physics / T*: README median 3.100")
+    assert claims_optimal.OPTIMAL.check(far, ensembles)[0].startswith("optimal: p: physics / T*: README median 3.100")
 
 
 def _bench(scale: float = 1.0) -> dict:
@@ -184,3 +184,23 @@ def test_the_bench_table_checks_its_ratios_in_a_band_and_its_digest():
     assert claims_bench.BENCH.check(edited, _bench()) == [
         "bench: the table is not the command's output (its digest does not match: edited by hand?)"
     ]
+
+
+def test_the_optimal_reference_table_checks_the_plan_time_and_each_loops_ensemble(tmp_path):
+    runs = tmp_path / "runs"
+    _write_run(runs / "twin", "r", t=(14.0, 14.5, 15.0), optimal={"time": 10.0, "success": True, "sides": []})
+    plan = {"time": 10.0, "success": True, "sides": [], "reference_time": 11.0}
+    _write_run(runs / "plan", "r", t=(13.0, 13.5, 14.0), optimal=plan)
+    readme = _readme(tmp_path, "optimal-reference")
+    assert _claims("--table", "optimal-reference", "--from", str(runs), "--readme", str(readme)).returncode == 0
+    text = readme.read_text(encoding="utf-8")
+    row = (
+        "| r | 10.000 | 14.50 [14.00, 15.00] | 1.45 [1.40, 1.50] | 0.600 [0.500, 0.700] | 11.000 | 13.50 [13.00, 14.00]"
+    )
+    assert row in text
+    assert (
+        _claims("--table", "optimal-reference", "--from", str(runs), "--readme", str(readme), "--check").returncode == 0
+    )
+    readme.write_text(text.replace("| 11.000 |", "| 11.200 |"), encoding="utf-8")  # the plan 1.8 % longer
+    done = _claims("--table", "optimal-reference", "--from", str(runs), "--readme", str(readme), "--check")
+    assert done.returncode == 1 and "optimal-reference: r: README plan 11.200 s, here 11.0000 s" in done.stdout

@@ -1,13 +1,10 @@
-"""Two of the README's claims tables (``bench/claims.py``): the CBF-QP filter against law (11), and T*.
+"""The README's CBF-QP table (``claims:cbf``, written and checked by ``bench/claims.py``).
 
-- ``cbf``: every scenario of the table as two ensembles of 8, the scenario's own law (11) and the CBF-QP safety
-  filter of ``examples/controllers/cbf_qp.py`` (the shipped name ``examples/cbf_qp.py:CBFQP``, with the scenario's
-  λ, α = 2 /s, margin 0.1 m: ``--set controller.law=... --set controller.params=...``, one batch per λ), both modes:
-  per controller the members that reached the goal, the physics time to goal, the smallest clearance (and the
-  members that touched), the tracking error, as medians with [p05, p95].
-- ``optimal``: T* of each paper simulation (``omnisim run --optimal``: one solve per scenario, of the file's own
-  start; deterministic optimisation, not a distribution) and the time to goal over T* of the paper table's
-  ensembles (the same run: its medians and [p05, p95] over that T*).
+Every scenario of the table as two ensembles of 8, the scenario's own law (11) and the CBF-QP safety filter of
+``examples/controllers/cbf_qp.py`` (the shipped name ``examples/cbf_qp.py:CBFQP``, with the scenario's λ,
+α = 2 /s, margin 0.1 m: ``--set controller.law=... --set controller.params=...``, one batch per λ), both modes: per
+controller the members that reached the goal, the physics time to goal, the smallest clearance (and the members
+that touched), the tracking error, as medians with [p05, p95].
 """
 
 from __future__ import annotations
@@ -195,82 +192,4 @@ def _check_arm(scenario: str, label: str, cells: Sequence[str], e: Ensemble) -> 
     return problems
 
 
-#: T* may move by this fraction between builds (one deterministic solve; IPOPT's own tolerance is far finer).
-T_STAR_TOLERANCE = 1e-3
-
-
-class OptimalTable:
-    """The README's ``optimal`` table: T* per paper simulation, and the time to goal / T* of the paper ensembles
-    (the ``paper`` table's run, with ``--optimal``; ``--from DIR``: such a run)."""
-
-    key = "optimal"
-    runs = 16
-
-    def measure(self, runner: Any) -> list[Ensemble]:
-        return runner.ensembles(PAPER, ("--optimal",), self.runs)
-
-    def load(self, folder: Path) -> list[Ensemble]:
-        return read_ensembles(folder)
-
-    def validate(self, text: str, where: str) -> None:
-        span(text, self.key, where)
-
-    def render(self, ensembles: Sequence[Ensemble]) -> str:
-        begin, end = markers(self.key)
-        lines = [
-            begin,
-            "| scenario | T* [s] | obstacle sides | time to goal / T*: twin | physics |",
-            "|---|---|---|---|---|",
-        ]
-        for e in ensembles:
-            t_star = _t_star(e)
-            if t_star is None:
-                lines.append(f"| {e.scenario} | – | – | – | – |")
-                continue
-            twin, phys = ((e.block.get(m) or {}).get("time_to_goal") for m in ("kinematic", "physics"))
-            sides = ", ".join((e.optimal or {}).get("sides") or []) or "-"
-            lines.append(
-                f"| {e.scenario} | {t_star:.3f} | {sides} | {cell(twin, 3, t_star)} | {cell(phys, 3, t_star)} |"
-            )
-        if ensembles:
-            lines += [
-                "",
-                "T* is one solve per scenario, of the file's own start (deterministic optimisation: the same warm "
-                "starts give the same local optimum on one build; `--check` holds it to "
-                f"{100 * T_STAR_TOLERANCE:g} % and its sides exactly). The ratios are the times to goal of the paper "
-                "table's ensembles over that T*. " + environment(ensembles),
-            ]
-        lines.append(end)
-        return "\n".join(lines)
-
-    def check(self, text: str, ensembles: Sequence[Ensemble]) -> list[str]:
-        found = rows(text, self.key, 5)
-        problems = []
-        for e in ensembles:
-            cells, t_star = found.get(e.scenario), _t_star(e)
-            if cells is None:
-                problems.append(f"optimal: {e.scenario}: not in the README's table")
-                continue
-            if t_star is None:
-                if cells[0] != "–":
-                    problems.append(f"optimal: {e.scenario}: README T* {cells[0]}, here no solution")
-                continue
-            if cells[0] == "–" or abs(float(cells[0]) - t_star) > max(T_STAR_TOLERANCE * t_star, 5e-4):
-                problems.append(f"optimal: {e.scenario}: README T* {cells[0]} s, here {t_star:.4f} s")
-            sides = ", ".join((e.optimal or {}).get("sides") or []) or "-"
-            if cells[1] != sides:
-                problems.append(f"optimal: {e.scenario}: README obstacle sides {cells[1]!r}, here {sides!r}")
-            for label, mode, text_cell in (("twin", "kinematic", cells[2]), ("physics", "physics", cells[3])):
-                why = check_cell(text_cell, (e.block.get(mode) or {}).get("time_to_goal"), 3, t_star)
-                if why:
-                    problems.append(f"optimal: {e.scenario}: {label} / T*: {why} ({e.block['runs']} members)")
-        return problems
-
-
-def _t_star(e: Ensemble) -> float | None:
-    opt = e.optimal or {}
-    return float(opt["time"]) if opt.get("success") and opt.get("time") else None
-
-
 CBF = CBFTable()
-OPTIMAL = OptimalTable()
