@@ -32,6 +32,7 @@ import argparse
 import os
 import sys
 import tempfile
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -220,17 +221,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="omnisim-claims-") as tmp:
         runner = Runner(Path(tmp), args.jobs, args.runs)
         for spec in specs:
+            started = time.perf_counter()
             measured = data[spec.key] if spec.key in data else spec.measure(runner)
+            took = f" ({time.perf_counter() - started:.0f} s)"
             if not measured:
                 print(f"claims: {spec.key}: no results", file=sys.stderr)
                 return 2
             if args.check:
                 found = spec.check(text, measured)
                 problems += found
-                print(f"claims: {spec.key}: {len(measured)} rows checked, {len(found)} figures do not hold here")
+                print(f"claims: {spec.key}: {len(measured)} rows checked, {len(found)} figures do not hold here{took}")
             else:
                 text = replace(text, spec.key, spec.render(measured), str(args.readme))
-                print(f"claims: {args.readme}: the {spec.key} table written from {len(measured)} rows")
+                print(f"claims: {args.readme}: the {spec.key} table written from {len(measured)} rows{took}")
     for line in problems:
         print(f"claims: {line}")
     if not args.check:
