@@ -224,16 +224,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             started = time.perf_counter()
             measured = data[spec.key] if spec.key in data else spec.measure(runner)
             took = f" ({time.perf_counter() - started:.0f} s)"
+            size = getattr(spec, "size", len)(measured)
             if not measured:
                 print(f"claims: {spec.key}: no results", file=sys.stderr)
                 return 2
             if args.check:
                 found = spec.check(text, measured)
                 problems += found
-                print(f"claims: {spec.key}: {len(measured)} rows checked, {len(found)} figures do not hold here{took}")
+                print(f"claims: {spec.key}: {size} rows checked, {len(found)} figures do not hold here{took}")
             else:
                 text = replace(text, spec.key, spec.render(measured), str(args.readme))
-                print(f"claims: {args.readme}: the {spec.key} table written from {len(measured)} rows{took}")
+                print(f"claims: {args.readme}: the {spec.key} table written from {size} rows{took}")
     for line in problems:
         print(f"claims: {line}")
     if not args.check:

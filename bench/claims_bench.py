@@ -7,8 +7,8 @@ physics: a shared machine's load moves them, so the table names the date, the ma
 
 - a **ratio** (the physics loop over bare ``mj_step``, recording over ``--no-record``, the environment over bare
   ``mj_step``, an ensemble over the same runs in sequence) is measured again and must lie within ±:data:`BAND` of
-  the README's (relative): both sides of a ratio see the same load, and on this 2-core machine such ratios moved by
-  at most 4 % between sessions (12-18 % only for the ``-j 2`` ones, left out for that reason);
+  the README's (relative): both sides of a ratio see the same load, so it moves far less than a wall time (the
+  ``-j 2`` ratios, which measure the load as much as the code, are left out);
 - an **absolute** figure (steps/s, ms per simulated second, seconds) is this machine's on that date, not checked
   against another day's: ``--check`` verifies that the table is the command's output, by the digest in its last
   line (a figure edited by hand no longer matches it).
@@ -132,7 +132,13 @@ class BenchTable:
     def measure(self, runner: Any) -> dict[str, Any]:
         m = measure_all()
         (runner.root / "bench.json").write_text(json.dumps(m, indent=1), encoding="utf-8")
+        for figure, value, _ in figures(m):  # what this machine measured, written or not
+            print(f"claims: bench: here {figure}: {value}", file=sys.stderr)
         return m
+
+    def size(self, m: dict[str, Any]) -> int:
+        """The table's rows."""
+        return len(figures(m))
 
     def load(self, folder: Path) -> dict[str, Any]:
         return json.loads((folder / "bench.json").read_text(encoding="utf-8"))
@@ -181,9 +187,6 @@ class BenchTable:
                     f"(load average here {m['load'][0]:g}-{m['load'][1]:g})"
                 )
         return problems
-
-    def __repr__(self) -> str:
-        return "BenchTable()"
 
 
 BENCH = BenchTable()

@@ -150,9 +150,9 @@ class CBFTable:
                 "Physics figures of each controller: goal, the members that reached the goal; the time to it; the "
                 "smallest clearance of the platform's sides (contact k/N: the members in which a part of the "
                 "platform touched an obstacle); the largest tracking error (physics against its own twin at the "
-                f"same instant). Law (11): the scenario's own controller; CBF-QP: `--set controller.law={CBF_LAW}` "
-                f"with the scenario's λ, α = {CBF_ALPHA:g} /s, margin {CBF_MARGIN:g} m; both with `--mode both`. "
-                + environment(measured),
+                f"same instant). Law (11): the scenario's own controller; CBF-QP: the shipped `{CBF_LAW}` in its place "
+                f"(`--set controller.law`, `--set controller.params`) with the scenario's λ, α = {CBF_ALPHA:g} /s, "
+                f"margin {CBF_MARGIN:g} m; both with `--mode both`. " + environment(measured),
             ]
         lines.append(end)
         return "\n".join(lines)
