@@ -106,7 +106,7 @@ def sources(campaign: Campaign) -> list[Source]:
     out: list[Source] = []
     for path in campaign.scenario_paths:
         sc = load_scenario(path)
-        mapping = sc.spec.model_dump(mode="json")
+        mapping = sc.mapping()
         mapping["name"] = sc.name
         out.append(Source(sc.name, sc.name, mapping, path))
     if campaign.spec.tasks is not None:
@@ -206,8 +206,8 @@ def _study_cases(
                     f"{where}: the case of {source.name} with {_describe(given)} (sample {k}) is not a valid "
                     f"scenario: {exc}"
                 ) from None
-            full = scenario.spec.model_dump(mode="json")
-            resolved = scenario.spec.model_dump(mode="json", exclude_defaults=True)
+            full = scenario.mapping()
+            resolved = scenario.mapping(exclude_defaults=True)
             out.append(
                 Case(
                     case_hash(resolved, controller, keys),
