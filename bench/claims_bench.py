@@ -5,13 +5,15 @@ a median of pairs measured side by side, A then B, in one process or as whole pr
 physics: a shared machine's load moves them, so the table names the date, the machine and its load average, and
 ``--check`` treats its rows in two ways:
 
-- a **ratio** (the physics loop over bare ``mj_step``, recording over ``--no-record``, the environment over bare
-  ``mj_step``, an ensemble over the same runs in sequence) is measured again and must lie within ±:data:`BAND` of
-  the README's (relative): both sides of a ratio see the same load, so it moves far less than a wall time (the
-  ``-j 2`` ratios, which measure the load as much as the code, are left out);
-- an **absolute** figure (steps/s, ms per simulated second, seconds) is this machine's on that date, not checked
-  against another day's: ``--check`` verifies that the table is the command's output, by the digest in its last
-  line (a figure edited by hand no longer matches it).
+- a **ratio** (the physics loop over bare ``mj_step``, recording over ``--no-record``, an ensemble over the same
+  runs in sequence) is measured again and must lie within ±:data:`BAND` of the README's (relative): both sides of a
+  ratio see the same load, so it moves far less than a wall time. The ``-j 2`` ratios, which measure the load as
+  much as the code, are left out; the environment's two ratios (``bench_env``: its rates interleaved with bare
+  ``mj_step``) are shown but not held to the band: between two sessions at load average 2-3 they moved from 0.646
+  to 0.762 and from 0.919 to 0.674, more than any band that could still fail;
+- an **absolute** figure (steps/s, ms per simulated second, seconds; and those two ratios) is this machine's on
+  that date, not checked against another day's: ``--check`` verifies that the table is the command's output, by the
+  digest in its last line (a figure edited by hand no longer matches it).
 """
 
 from __future__ import annotations
@@ -91,21 +93,12 @@ def figures(m: dict[str, Any]) -> list[tuple[str, str, float | None]]:
         )
     )
     env = m.get("env")
-    if env:
+    if env:  # not held to the band: they moved by 18-27 % between two sessions at load average 2-3
         out.append(
-            (
-                "`OmniNav-v0` steps/s × frame_skip / bare `mj_step`, constant control",
-                f"{env['ratio']:.3f}",
-                env["ratio"],
-            )
+            ("`OmniNav-v0` steps/s × frame_skip / bare `mj_step`, constant control", f"{env['ratio']:.3f}", None)
         )
-        out.append(
-            (
-                "`OmniNav-v0` steps/s × frame_skip / a replay of the env's own controls",
-                f"{env['ratio_to_replay']:.3f}",
-                env["ratio_to_replay"],
-            )
-        )
+        replay = f"{env['ratio_to_replay']:.3f}"
+        out.append(("`OmniNav-v0` steps/s × frame_skip / a replay of the env's own controls", replay, None))
     ens = m["ensemble"]
     walls = ens["wall"]
     out.append(
