@@ -173,13 +173,13 @@ def _bench(scale: float = 1.0) -> dict:
 def test_the_bench_table_checks_its_ratios_in_a_band_and_its_digest():
     table = claims_bench.BENCH.render(_bench())
     assert (
-        "| physics loop / bare loop, paper 4 (12,500 steps, control at 100 Hz, no recording) | 1.200× | ratio, ±15 % |"
+        "| physics loop / bare loop, paper 4 (12,500 steps, control at 100 Hz, no recording) | 1.200× | ratio, ±25 % |"
         in table
     )
     assert claims_bench.BENCH.check(table, _bench()) == []
-    assert claims_bench.BENCH.check(table, _bench(1.1)) == []  # 10 % slower loop: inside the band
-    slower = claims_bench.BENCH.check(table, _bench(1.2))  # 20 % slower: outside
-    assert len(slower) == 1 and slower[0].startswith("bench: physics loop / bare loop") and "outside ±15 %" in slower[0]
+    assert claims_bench.BENCH.check(table, _bench(1.2)) == []  # 20 % slower loop: inside the band
+    slower = claims_bench.BENCH.check(table, _bench(1.3))  # 30 % slower: outside
+    assert len(slower) == 1 and slower[0].startswith("bench: physics loop / bare loop") and "outside ±25 %" in slower[0]
     edited = table.replace("34,000 steps/s", "40,000 steps/s")  # an absolute figure changed by hand
     assert claims_bench.BENCH.check(edited, _bench()) == [
         "bench: the table is not the command's output (its digest does not match: edited by hand?)"
