@@ -9,8 +9,8 @@ physics: a shared machine's load moves them, so the table names the date, the ma
   runs in sequence) is measured again and must lie within ±:data:`BAND` of the README's (relative): both sides of a
   ratio see the same load, so it moves less than a wall time, but it does move (:data:`BAND`). The ``-j 2``
   ratios, which measure the load as much as the code, are left out; the environment's two ratios (``bench_env``:
-  its rates interleaved with bare ``mj_step``) are shown but not held to the band: in three sessions at load
-  average 1-3 they gave 0.646, 0.762, 0.967 and 0.919, 0.674, 0.843, more than any band that could still fail;
+  its rates interleaved with bare ``mj_step``) are shown but not held to the band: in five sessions at load
+  average 1-3 they gave 0.646-0.967 and 0.674-0.919, more than any band that could still fail;
 - an **absolute** figure (steps/s, ms per simulated second, seconds; and those two ratios) is this machine's on
   that date, not checked against another day's: ``--check`` verifies that the table is the command's output, by the
   digest in its last line (a figure edited by hand no longer matches it).
@@ -30,8 +30,8 @@ from typing import Any
 
 from claims_common import ROOT, markers, rows, span
 
-#: The relative band a ratio measured here may differ from the README's by: wider than what three sessions at load
-#: average 1-3 gave (the loop ratio 1.356-1.616, 19 %; the ensemble's 0.930-1.042, 12 %; recording 1.037-1.102, 6 %).
+#: The relative band a ratio measured here may differ from the README's by: wider than what five sessions at load
+#: average 1-3 gave (the loop ratio 1.356-1.616, 19 %; the ensemble's 0.923-1.042, 13 %; recording 1.037-1.102, 6 %).
 BAND = 0.25
 #: Repetitions (pairs) per figure.
 RUNS = 5
