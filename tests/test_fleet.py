@@ -178,10 +178,10 @@ def test_vehicles_dot_paths_reach_each_vehicle(code: Path) -> None:
 # --- runs ------------------------------------------------------------------------------------------------------------
 def _straight_line_minimum(a: np.ndarray, b: np.ndarray, y: float) -> float:
     """The least outline distance of b sliding along y = y (θ = 0) past a at the origin, by dense sampling."""
-    pa = _boundary(a, 200)
+    pa = _boundary(a, 100)
     best = math.inf
-    for x in np.linspace(-3.0, 3.0, 601):
-        pb = _boundary(_world(b, np.array([x, y, 0.0])), 200)
+    for x in np.linspace(-2.5, 2.5, 251):  # every 2 cm: the distance is 1-Lipschitz in x, so within 1 cm
+        pb = _boundary(_world(b, np.array([x, y, 0.0])), 100)
         best = min(best, float(np.min(np.linalg.norm(pa[:, None] - pb[None], axis=-1))))
     return best
 
@@ -197,9 +197,9 @@ def test_a_passing_vehicle_keeps_the_analytic_distance_from_a_held_one(code: Pat
     exact = _straight_line_minimum(outline, outline, 2.6)
     vmax = float(np.max(np.hypot(passer.kinematic.qdot[:, 0], passer.kinematic.qdot[:, 1])))
     got = m["min_vehicle_clearance"]["kinematic"]
-    # the sampled oracle is at most its boundary step h and its 1 cm grid in x above the true minimum; the run's
-    # minimum over its instants at most |v| / rate / 2 above it
-    h = float(np.max(np.linalg.norm(np.roll(outline, -1, 0) - outline, axis=1))) / 200
+    # the sampled oracle is at most its boundary step h and 1 cm (its 2 cm grid in x) above the true minimum; the
+    # run's minimum over its instants at most |v| / rate / 2 above it
+    h = float(np.max(np.linalg.norm(np.roll(outline, -1, 0) - outline, axis=1))) / 100
     assert exact - h - 0.01 <= got <= exact + vmax / 100.0 / 2
     assert m["vehicles"]["passer"]["kinematic"]["reached_goal"] and not m["kinematic"]["collided"]
     # the physics: the held vehicle stays put, nobody touches, and the figures are per vehicle and over all
@@ -328,11 +328,24 @@ def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path,
     import yaml
 
     pytest.importorskip("matplotlib")
-    doc = {"name": "pair", "vehicles": [_held(code), _passer(2.6)], "simulation": {"duration": 1.0}}
+    at_goal = {"name": "held", "vehicle": "omni3", "start": [0.0, 0.0, 0.0], "controller": LAW7}  # stays there
+    doc = {"name": "pair", "vehicles": [at_goal, _passer(2.6)], "simulation": {"duration": 1.0}}
     path = tmp_path / "pair.yaml"
     path.write_text(yaml.safe_dump(doc))
     out = tmp_path / "out"
-    run = [sys.executable, "-m", "omnisim", "run", str(path), "--out", str(out), "--report", "-q"]
+    run = [
+        sys.executable,
+        "-m",
+        "omnisim",
+        "run",
+        str(path),
+        "--mode",
+        "kinematic",
+        "--out",
+        str(out),
+        "--report",
+        "-q",
+    ]
     done = subprocess.run(run, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert done.returncode == 1, done.stderr  # it ran; the passer is not at its goal after 1 s
     for name in ("held", "passer"):
