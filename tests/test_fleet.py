@@ -322,10 +322,10 @@ def test_the_discs_constraints_are_a_circle_fields_of_that_reach(rng: np.random.
 
 def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path, tmp_path: Path) -> None:
     import json
-    import subprocess
-    import sys
 
     import yaml
+
+    from omnisim.cli import main
 
     pytest.importorskip("matplotlib")
     at_goal = {"name": "held", "vehicle": "omni3", "start": [0.0, 0.0, 0.0], "controller": LAW7}  # stays there
@@ -333,21 +333,8 @@ def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path,
     path = tmp_path / "pair.yaml"
     path.write_text(yaml.safe_dump(doc))
     out = tmp_path / "out"
-    run = [
-        sys.executable,
-        "-m",
-        "omnisim",
-        "run",
-        str(path),
-        "--mode",
-        "kinematic",
-        "--out",
-        str(out),
-        "--report",
-        "-q",
-    ]
-    done = subprocess.run(run, capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert done.returncode == 1, done.stderr  # it ran; the passer is not at its goal after 1 s
+    run = ["run", str(path), "--mode", "kinematic", "--out", str(out), "--report", "-q"]
+    assert main(run) == 1  # it ran; the passer is not at its goal after 1 s
     for name in ("held", "passer"):
         sub = out / "pair" / "vehicles" / name
         metrics = json.loads((sub / "metrics.json").read_text())
@@ -356,8 +343,7 @@ def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path,
     assert "pair / held" in page and "pair / passer" in page and "the vehicles compared" in page
     # a rerun as one vehicle leaves no file of the fleet's vehicles behind
     path.write_text(yaml.safe_dump({"name": "pair", **{k: v for k, v in _passer(2.6).items() if k != "name"}}))
-    done = subprocess.run([*run[:-2], "-q"], capture_output=True, text=True, timeout=300, cwd=tmp_path)
-    assert done.returncode == 0, done.stderr  # the default 30 s: at its goal
+    assert main([*run[:-2], "-q"]) == 0  # the default 30 s: at its goal
     assert not (out / "pair" / "vehicles").exists() and (out / "pair" / "metrics.json").is_file()
 
 

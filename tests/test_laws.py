@@ -164,11 +164,11 @@ def test_a_learned_policy_sees_the_environments_observation(tmp_path):
         assert np.allclose(mine, np.clip(action, -1, 1) * 1.5, rtol=0, atol=1e-6)
         obs, *_ = env.step(action)
     env.close()
-    # and by the command line, beside law (11), on physics and on its own twin
+    # and by the command line, beside law (11), on physics and on its own twin (2 s of them: it must run)
     out = tmp_path / "out"
     res = subprocess.run(
         [sys.executable, "-m", "omnisim", "run", str(scenario), "--controller", f"sb3:{path}", "--controller",
-         "lyapunov", "--no-record", "--out", str(out)],
+         "lyapunov", "--no-record", "--out", str(out), "--set", "simulation.duration=2.0"],
         capture_output=True, text=True, env=os.environ | {"OMNISIM_NO_PROGRESS": "1"}, timeout=300,
     )  # fmt: skip
     assert res.returncode in (0, 1), res.stderr  # an untrained policy may well fail the task; it must run
