@@ -139,7 +139,7 @@ def execute(job: Job, progress: Any = None) -> Outcome:
 def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
     from omnisim.atomic import atomic_write, atomic_write_text
     from omnisim.runs.loading import load_scenario, scenario_from_mapping
-    from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, metrics_json, write_vehicle
+    from omnisim.runs.output import METRICS_FILE, RECORDING_FILE, metrics_json
     from omnisim.runs.runner import run_scenario
 
     if job.record:  # a writer process imports Rerun while this one simulates (see omnisim.recording.writer)
@@ -162,12 +162,28 @@ def _execute(job: Job, folder: Path | None, progress: Any) -> Outcome:
 
         atomic_write(folder / TRACE_FILE, lambda tmp: write_trace(result, tmp))
     for member in result.fleet or ():  # several vehicles: each one's own files, for omnisim report
-        write_vehicle(folder, result, member, job.record or job.trace)
+        _write_vehicle(folder, result, member, job.record or job.trace)
     result.metrics["wall_time"] = round(time.perf_counter() - started, 3)
     atomic_write_text(folder / METRICS_FILE, metrics_json(result.metrics))
     return Outcome(
         job.name or scenario.name, bool(result.metrics["passed"]), summary_row(result.metrics, result.mode, job.folder)
     )
+
+
+def _write_vehicle(folder: Path, result: Any, member: Any, trace: bool) -> None:
+    """One vehicle's files of a run with several: ``folder/vehicles/<name>/metrics.json`` (its own document, its
+    ``scenario`` the run's name and ``vehicle_name`` its own) and, with ``trace``, its ``trace.npz``."""
+    from omnisim.atomic import atomic_write, atomic_write_text
+    from omnisim.runs.output import METRICS_FILE, TRACE_FILE, VEHICLES_DIR, metrics_json
+    from omnisim.runs.trace_file import write_trace
+
+    name = member.scenario.name
+    sub = folder / VEHICLES_DIR / name
+    sub.mkdir(parents=True, exist_ok=True)
+    if trace:
+        atomic_write(sub / TRACE_FILE, lambda tmp: write_trace(member, tmp))
+    doc = {**member.metrics, "scenario": result.scenario.name, "vehicle_name": name}
+    atomic_write_text(sub / METRICS_FILE, metrics_json(doc))
 
 
 def _execute_quietly(job: Job, progress: Any = None) -> Outcome:

@@ -28,7 +28,7 @@ from omnisim.physics.visual import platform_visual
 from omnisim.provenance import provenance
 from omnisim.runs.fleet_loop import run_fleet_physics, run_fleet_twin
 from omnisim.runs.fleet_scenario import FleetScenario
-from omnisim.runs.runner import RunResult
+from omnisim.runs.result import RunResult
 from omnisim.runs.verdict import build_metrics
 
 #: The keys of a mode block aggregated over the vehicles, and how.

@@ -19,9 +19,11 @@ import numpy as np
 from omnisim.core.fleet import outline_radius
 from omnisim.core.obstacles import Circle, CircleField
 from omnisim.errors import ScenarioError
+from omnisim.runs.build import check_controller
 from omnisim.runs.messages import file_label
 from omnisim.runs.scenario import Scenario
 from omnisim.runs.schema import ScenarioSpec, parse_spec
+from omnisim.runs.vehicle_file import scenario_platform
 
 
 class FleetScenario(Scenario):
@@ -75,9 +77,6 @@ def fleet_from_mapping(data: dict[str, Any], path: Path | None) -> FleetScenario
     Raises:
         ScenarioError: naming the file, the vehicle (``vehicles[i]``) and the key.
     """
-    from omnisim.runs.build import check_controller
-    from omnisim.runs.loading import scenario_platform
-
     where = file_label(path) if path else "scenario"
     doc = {k: v for k, v in data.items() if k != "schema"}
     spec = parse_spec(doc, where)

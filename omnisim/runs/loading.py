@@ -17,13 +17,12 @@ from typing import Any
 
 import yaml
 
-from omnisim.errors import ModelError, ScenarioError
-from omnisim.physics.model import BUILTIN_MODELS
-from omnisim.physics.platform import Platform, load_platform
+from omnisim.errors import ScenarioError
 from omnisim.runs.build import check_controller
 from omnisim.runs.messages import file_label, short_repr
 from omnisim.runs.scenario import Scenario
 from omnisim.runs.schema import SCHEMA_VERSION, parse_spec
+from omnisim.runs.vehicle_file import scenario_platform
 from omnisim.runs.yaml_reader import MAX_DOCUMENT_BYTES, LimitError, parse_yaml
 
 __all__ = ["load_scenario", "read_document", "scenario_from_mapping", "short_repr"]
@@ -88,19 +87,3 @@ def scenario_from_mapping(data: Any, path: Path | None = None) -> Scenario:
     scenario = Scenario(spec, path, scenario_platform(spec.vehicle, path, where))
     check_controller(scenario)
     return scenario
-
-
-def scenario_platform(vehicle: str, path: Path | None, where: str) -> Platform:
-    """The scenario's platform: a built-in name, or a file path relative to the scenario's folder."""
-    target = vehicle
-    if vehicle not in BUILTIN_MODELS:
-        p = Path(vehicle).expanduser()
-        if not p.is_absolute() and path is not None:
-            p = path.parent / p
-        target = str(p.resolve())
-        if p.exists() and not p.is_file() and not p.is_dir():  # a FIFO or a device: never opened
-            raise ScenarioError(f"{where}: key 'vehicle': {short_repr(vehicle)} ({target}) is not a regular file")
-    try:
-        return load_platform(target)
-    except ModelError as exc:
-        raise ScenarioError(f"{where}: key 'vehicle': {exc}") from None

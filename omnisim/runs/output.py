@@ -76,18 +76,3 @@ def discard_run(folder: Path) -> None:
             vehicles.rmdir()
     with contextlib.suppress(OSError):
         folder.rmdir()  # only if empty
-
-
-def write_vehicle(folder: Path, result: Any, member: Any, trace: bool) -> None:
-    """One vehicle's files of a run with several: ``folder/vehicles/<name>/metrics.json`` (its own document, its
-    ``scenario`` the run's name and ``vehicle_name`` its own) and, with ``trace``, its ``trace.npz``."""
-    from omnisim.atomic import atomic_write, atomic_write_text
-    from omnisim.runs.trace_file import write_trace
-
-    name = member.scenario.name
-    sub = folder / VEHICLES_DIR / name
-    sub.mkdir(parents=True, exist_ok=True)
-    if trace:
-        atomic_write(sub / TRACE_FILE, lambda tmp: write_trace(member, tmp))
-    doc = {**member.metrics, "scenario": result.scenario.name, "vehicle_name": name}
-    atomic_write_text(sub / METRICS_FILE, metrics_json(doc))

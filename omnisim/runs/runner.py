@@ -9,48 +9,15 @@ solved before the physics runs, and the twin runs as in the direct loop. Nothing
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
-from typing import Any
 
-from omnisim.core.trace import Trace
-from omnisim.physics.visual import PlatformVisual, platform_visual
+from omnisim.physics.visual import platform_visual
+from omnisim.runs.fleet_scenario import FleetScenario
 from omnisim.runs.optimal_plan import OptimalPlans, plan_reference, solve_plans
 from omnisim.runs.physics_loop import Progress, run_physics
+from omnisim.runs.result import RunResult
 from omnisim.runs.scenario import Scenario
 from omnisim.runs.twin_run import run_twin
 from omnisim.runs.verdict import build_metrics
-
-
-@dataclass
-class RunResult:
-    """What one run produced.
-
-    Attributes:
-        scenario: the scenario run.
-        mode: "physics", "kinematic" or "both".
-        physics, kinematic: the traces (None for a mode that did not run).
-        metrics: the ``metrics.json`` document (wall_time included).
-        platform: the platform's look for the recording (numpy only), from the world the physics ran in, else from
-            the vehicle's model.
-        model: the compiled MuJoCo model of the physics run (platform and obstacles), None if it did not run.
-        optimal: the time-optimal plans of the run (T* and, with ``reference: optimal``, the plan tracked), None
-            when none was asked for.
-        reference: the time-optimal plan as the physics loop tracked it (sampled at the control instants), None
-            unless it tracked one.
-        fleet: with several vehicles, each vehicle's result (its scenario, traces and its own metrics document), in
-            order; ``physics`` and ``kinematic`` are then the first vehicle's (:mod:`omnisim.runs.fleet_run`).
-    """
-
-    scenario: Scenario
-    mode: str
-    physics: Trace | None
-    kinematic: Trace | None
-    metrics: dict[str, object]
-    platform: PlatformVisual | None = None
-    model: Any = None
-    optimal: OptimalPlans | None = None
-    reference: Trace | None = None
-    fleet: list[RunResult] | None = None
 
 
 def _detached(scenario: Scenario, mode: str | None, optimal: OptimalPlans | bool) -> RunResult:
@@ -83,7 +50,7 @@ def run_scenario(
     from omnisim import isolation
     from omnisim.runs.build import is_user_code
 
-    members = getattr(scenario, "members", (scenario,))  # several vehicles: each one's scenario
+    members = scenario.members if isinstance(scenario, FleetScenario) else (scenario,)  # each vehicle's
     laws = [m.spec.controller.law for m in members]
     law = next((lw for lw in laws if is_user_code(lw)), laws[0])
     if isolation.available() and (timeout is not None or is_user_code(law)):
@@ -95,10 +62,10 @@ def run_scenario(
         for member, sc in zip(result.fleet or (), members, strict=False):
             member.scenario = sc
         return result
-    if len(members) > 1 or members[0] is not scenario:  # a fleet (omnisim.runs.fleet_run)
+    if isinstance(scenario, FleetScenario):  # several vehicles (omnisim.runs.fleet_run, loaded when one runs)
         from omnisim.runs.fleet_run import run_fleet
 
-        return run_fleet(scenario, mode)  # type: ignore[arg-type]
+        return run_fleet(scenario, mode)
     started = time.perf_counter()
     mode = mode or scenario.spec.simulation.mode
     ctl = scenario.spec.controller
