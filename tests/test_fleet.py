@@ -321,11 +321,10 @@ def test_the_discs_constraints_are_a_circle_fields_of_that_reach(rng: np.random.
 
 
 def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path, tmp_path: Path) -> None:
-    import json
-
     import yaml
 
     from omnisim.cli import main
+    from omnisim.recording import writer as recording_writer
 
     pytest.importorskip("matplotlib")
     at_goal = {"name": "held", "vehicle": "omni3", "start": [0.0, 0.0, 0.0], "controller": LAW7}  # stays there
@@ -334,6 +333,18 @@ def test_the_command_writes_each_vehicles_files_and_a_report_of_them(code: Path,
     path.write_text(yaml.safe_dump(doc))
     out = tmp_path / "out"
     run = ["run", str(path), "--mode", "kinematic", "--out", str(out), "--report", "-q"]
+    try:
+        _check_fleet_command(main, run, path, out)
+    finally:
+        recording_writer.stop()  # the recording writer the commands started in this process (others patch the log)
+
+
+def _check_fleet_command(main, run: list[str], path: Path, out: Path) -> None:
+    """The command run in this process: each vehicle's files, the report, and a rerun as one vehicle."""
+    import json
+
+    import yaml
+
     assert main(run) == 1  # it ran; the passer is not at its goal after 1 s
     for name in ("held", "passer"):
         sub = out / "pair" / "vehicles" / name
