@@ -47,12 +47,14 @@ def fleet_constraints(
     obstacles: Constraints | None,
     discs: Sequence[Circle],
     reach: float = math.inf,
+    radius: float | None = None,
 ) -> Constraints | None:
     """The obstacles' constraints at pose q followed by those of the other vehicles' discs (exact distances,
-    ``+inf`` beyond ``reach`` [m], as the obstacles' of a field of that reach)."""
+    ``+inf`` beyond ``reach`` [m], as the obstacles' of a field of that reach). ``radius``: the outline's
+    :func:`outline_radius` [m], when the caller holds it (a loop calls this at every control instant)."""
     if not discs:
         return obstacles
-    mine = outline_radius(geometry)
+    mine = outline_radius(geometry) if radius is None else radius
     far = all(math.hypot(c.center[0] - q[0], c.center[1] - q[1]) - c.radius - mine > reach for c in discs)
     if far:  # every disc beyond reach of every side: the constraints a field of that reach reports, at no cost
         n = geometry.n_sides * len(discs)

@@ -17,7 +17,6 @@ vehicle, whether it touched an obstacle or another vehicle at the last step, and
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import replace
 
@@ -220,8 +219,3 @@ class FleetWorld:
                 s[1] = max(s[1], max(0.0, -dd))
                 s[2] = s[2] or vehicle
         return [(bool(s[0]), float(s[1]), bool(s[2])) for s in state]
-
-
-def fleet_reach(views: Sequence[World]) -> float:
-    """The largest platform reach among the views [m] (for contact screens)."""
-    return max((v.platform.reach for v in views), default=math.nan)

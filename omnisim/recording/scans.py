@@ -11,7 +11,7 @@ entity path                            archetype       rows    what
 ====================================== =============== ======= ================================================
 
 Read from the physics trace's ``info["scan_log"]`` (the first scans of a run, see
-:data:`omnisim.runs.physics_loop.MAX_LOGGED_SCANS`) and ``info["seen_circles"]``; absent without a range scanner.
+:data:`omnisim.runs.scan_schedule.MAX_LOGGED_SCANS`) and ``info["seen_circles"]``; absent without a range scanner.
 """
 
 from __future__ import annotations

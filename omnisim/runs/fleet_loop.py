@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -35,7 +34,6 @@ from omnisim.core.fleet import fleet_constraints, outline_radius, vehicle_discs
 from omnisim.core.held_twin import held_step
 from omnisim.core.kinematics import jacobian, pose_rates
 from omnisim.core.moving_field import constraints_at
-from omnisim.core.scan_field import ScanField
 from omnisim.core.sensing import PoseSensor
 from omnisim.core.trace import Trace, TraceBuilder, sample_times
 from omnisim.core.vehicle import VehicleGeometry
@@ -43,7 +41,7 @@ from omnisim.physics.fleet_world import FleetWorld
 from omnisim.physics.overrides import PhysicsOverrides
 from omnisim.runs import build
 from omnisim.runs.fleet_scenario import FleetScenario
-from omnisim.runs.physics_loop import MAX_LOGGED_SCANS
+from omnisim.runs.scan_schedule import ScanSchedule
 from omnisim.runs.scenario import Scenario
 
 #: Added to the scenario's seed, times the vehicle's index, for each vehicle's pose-sensor generator.
@@ -56,6 +54,8 @@ class _Agent:
 
     scenario: Scenario
     geometry: VehicleGeometry
+    outline: VehicleGeometry  # the sides the other vehicles' discs are measured from (the hull with outline: hull)
+    outline_reach: float  # the outline's radius about the chassis origin [m]
     driver: ControllerDriver
     rows: TraceBuilder
     times: np.ndarray
@@ -75,13 +75,21 @@ class _Agent:
 
 
 def _agent(
-    sc: Scenario, geometry: VehicleGeometry, believed: VehicleGeometry, n_obs: int, others: int, discs: bool = True
+    sc: Scenario,
+    geometry: VehicleGeometry,
+    believed: VehicleGeometry,
+    n_obs: int,
+    others: int,
+    discs: bool = True,
+    physics: bool = False,
 ) -> _Agent:
-    """One vehicle's loop state; ``discs``: it sees the others as discs (not with a range scanner: it scans them)."""
+    """One vehicle's loop state; ``discs``: it sees the others as discs (not with a range scanner: it scans them);
+    ``physics``: its trace gets the measured wheel speeds."""
     spec = sc.spec
     times = sample_times(spec.simulation.duration, spec.controller.rate)
     reach = (sc.epsilon or 0.0) if discs else 0.0
-    n_con = n_obs + (geometry.n_sides * others if reach > 0 else 0)
+    outline = geometry
+    n_con = n_obs + (outline.n_sides * others if reach > 0 else 0)
     driver = ControllerDriver(
         build.controller(sc, believed),
         spec.controller.law,
@@ -91,44 +99,12 @@ def _agent(
         sc.known_track,
         build.yardstick(sc, believed),
     )
-    rows = TraceBuilder(times, geometry.n_wheels, n_con, extra={"wheel_speed": (geometry.n_wheels,)})
-    radius = outline_radius(sc.outline_geometry)  # the hull with controller.outline: hull
-    return _Agent(sc, geometry, driver, rows, times, sc.steps_per_control, radius, reach)
-
-
-class _Scanner:
-    """A vehicle's range scanner (or none): a scan at the first control instant of each scan period, fed to its
-    scan field, the scans kept for the recording (as :mod:`omnisim.runs.physics_loop` does for one vehicle)."""
-
-    def __init__(self, scanner: Any, field: Any, rate: float) -> None:
-        self.scanner, self.rate = scanner, rate
-        self.field = field if isinstance(field, ScanField) else None
-        self.last, self.count, self.scan, self.log = -1, 0, None, []
-
-    def due(self, t: float, q: np.ndarray) -> Any:
-        if self.scanner is None:
-            return None
-        if (due := math.floor(t * self.rate + 1e-9)) != self.last:
-            self.last, self.count = due, self.count + 1
-            self.scan = self.scanner.scan(t, q)
-            if len(self.log) < MAX_LOGGED_SCANS:
-                self.log.append(self.scan)
-            if self.field is not None:
-                self.field.update(self.scan)
-        return self.scan
-
-    def info(self) -> dict[str, object]:
-        if self.scanner is None:
-            return {}
-        rays, log = self.scanner.rays, self.log
-        return {
-            "perception": {"source": "rangefinder", "scans": self.count, "rays": rays},
-            "scan_log": {
-                "t": np.array([sc.t for sc in log]),
-                "origin": np.array([sc.origin for sc in log]).reshape(-1, 2),
-                "points": np.array([sc.points for sc in log], dtype=np.float32).reshape(-1, rays, 2),
-            },
-        }
+    extra = {"wheel_speed": (geometry.n_wheels,)} if physics else None
+    rows = TraceBuilder(times, geometry.n_wheels, n_con, extra=extra)
+    radius = outline_radius(sc.outline_geometry)  # the disc the others see: the hull's with controller.outline: hull
+    return _Agent(
+        sc, geometry, outline, outline_radius(outline), driver, rows, times, sc.steps_per_control, radius, reach
+    )
 
 
 def _discs(agents: list[_Agent], me: int, poses: list[np.ndarray], rates: list[np.ndarray]) -> tuple:
@@ -146,8 +122,6 @@ def _finish(a: _Agent, mode: str, info: dict[str, object], error: str | None, ex
         info["error"] = error
     cols = {**a.driver.columns(n), **(extra or {})}
     qdot = None if mode == "physics" else pose_rates(a.geometry, a.rows.q[:n, 2], a.rows.u[:n])
-    if mode != "physics":
-        a.rows.extra.pop("wheel_speed", None)
     return a.rows.build(
         mode,  # type: ignore[arg-type]
         sc.goal,
@@ -185,9 +159,11 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
         believed = believed_geometry(view.geometry, **spec.calibration.model_dump())
         field = build.physics_field(m, view)
         fields.append(field)
-        scanners.append(_Scanner(build.rangefinder(m, view), field, spec.perception.rate))
+        scanner = build.rangefinder(m, view)
+        scanners.append(None if scanner is None else ScanSchedule(scanner, field, spec.perception.rate))
         n_obs = field.n_constraints if field else 0
-        agents.append(_agent(m, view.geometry, believed, n_obs, len(members) - 1, discs=not m.rangefinder))
+        others = len(members) - 1
+        agents.append(_agent(m, view.geometry, believed, n_obs, others, discs=not m.rangefinder, physics=True))
         rng = np.random.default_rng(spec.seed + VEHICLE_SEED_STREAM * i)
         sensors.append(PoseSensor(agents[-1].times, spec.sensing.latency, spec.sensing.rate, noise, rng))
         scales.append(rim_speed_scale(spec.calibration.wheel_radius))
@@ -222,10 +198,10 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
             a = agents[i]
             t = float(a.times[a.k])
             q_meas = sensors[i](a.rows.q, a.k)
-            scan = scanners[i].due(t, q_meas)  # with a range scanner: the latest scan, the other vehicles in it
+            scan = None if scanners[i] is None else scanners[i].due(t, q_meas)  # the other vehicles in its scans
             obs = fields[i].evaluate(q_meas) if fields[i] is not None else None
             discs = _discs(agents, i, qs, rates)
-            con = fleet_constraints(a.geometry, q_meas, obs, discs, a.reach)
+            con = fleet_constraints(a.outline, q_meas, obs, discs, a.reach, a.outline_reach)
             if error is None:
                 try:
                     a.u, out = a.driver.command(a.k, q_meas, a.rows.qdot[a.k], con, scan, discs)
@@ -246,7 +222,8 @@ def run_fleet_physics(fleet: FleetScenario, timings: dict[str, float] | None = N
         wheel *= a.geometry.wheel_radius if np.ptp(radii) == 0.0 else radii
         n = max(a.k, 1)
         extra = {"velocity_error": a.rows.qdot[:n] - pose_rates(a.geometry, a.rows.q[:n, 2], a.rows.u[:n])}
-        traces.append(_finish(a, "physics", {"steps": step, **scanner.info()}, error, extra))
+        info = {"steps": step, **({} if scanner is None else scanner.info())}
+        traces.append(_finish(a, "physics", info, error, extra))
     return traces, world
 
 
@@ -279,7 +256,7 @@ def run_fleet_twin(fleet: FleetScenario) -> list[Trace]:
             q = qs[i].copy()
             a.rows.q[a.k] = q
             discs = _discs(agents, i, qs, rates)
-            con = fleet_constraints(a.geometry, q, constraints_at(fields[i], q, t), discs, a.reach)
+            con = fleet_constraints(a.outline, q, constraints_at(fields[i], q, t), discs, a.reach, a.outline_reach)
             try:
                 a.u, out = a.driver.command(a.k, q.copy(), rates[i], con, None, discs)
             except ControllerFailure as exc:

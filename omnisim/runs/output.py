@@ -9,6 +9,7 @@ starts (a rerun that fails, is interrupted or writes no recording leaves nothing
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -42,15 +43,7 @@ def clear_run(folder: Path) -> None:
     for name in RUN_FILES:
         with contextlib.suppress(FileNotFoundError, NotADirectoryError):
             (folder / name).unlink()
-    vehicles = folder / VEHICLES_DIR
-    if vehicles.is_dir() and not vehicles.is_symlink():
-        for sub in vehicles.iterdir():
-            if sub.is_dir() and not sub.is_symlink():
-                clear_run(sub)
-                with contextlib.suppress(OSError):
-                    sub.rmdir()  # only if empty
-        with contextlib.suppress(OSError):
-            vehicles.rmdir()
+    _each_vehicle(folder, clear_run)
 
 
 def discard_run(folder: Path) -> None:
@@ -67,12 +60,21 @@ def discard_run(folder: Path) -> None:
         if temporary or (not finished and entry.name in RUN_FILES):
             with contextlib.suppress(OSError):
                 entry.unlink()
-    vehicles = folder / VEHICLES_DIR
-    if vehicles.is_dir() and not vehicles.is_symlink():
-        for sub in vehicles.iterdir():
-            if sub.is_dir() and not sub.is_symlink():
-                discard_run(sub)
-        with contextlib.suppress(OSError):
-            vehicles.rmdir()
+    _each_vehicle(folder, discard_run)
     with contextlib.suppress(OSError):
         folder.rmdir()  # only if empty
+
+
+def _each_vehicle(folder: Path, clean: Callable[[Path], None]) -> None:
+    """``clean`` the folder of each vehicle of a run of several (``vehicles/<name>/``, never through a link), then
+    remove the folders that it left empty."""
+    vehicles = folder / VEHICLES_DIR
+    if not vehicles.is_dir() or vehicles.is_symlink():
+        return
+    for sub in vehicles.iterdir():
+        if sub.is_dir() and not sub.is_symlink():
+            clean(sub)
+            with contextlib.suppress(OSError):
+                sub.rmdir()  # only if empty
+    with contextlib.suppress(OSError):
+        vehicles.rmdir()

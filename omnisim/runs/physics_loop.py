@@ -28,16 +28,13 @@ from omnisim.core.calibration import believed_geometry, rim_speed_scale
 from omnisim.core.controller import ControllerFailure
 from omnisim.core.driver import ControllerDriver
 from omnisim.core.kinematics import pose_rates
-from omnisim.core.scan_field import ScanField
 from omnisim.core.sensing import PoseSensor
 from omnisim.core.trace import Trace, TraceBuilder, sample_times
 from omnisim.core.tracking import ReferenceTracker
 from omnisim.physics.world import World
 from omnisim.runs import build
+from omnisim.runs.scan_schedule import ScanSchedule
 from omnisim.runs.scenario import Scenario
-
-#: The most scans a physics trace keeps for the recording (at 20 Hz, 150 s; 360 beams: 2 MB each 1000).
-MAX_LOGGED_SCANS = 3000
 
 Progress = Callable[[float], None]
 """Called with the fraction of the run done, in [0, 1]."""
@@ -64,10 +61,8 @@ def run_physics(
     yardstick = build.yardstick(scenario, believed)
     field = build.physics_field(scenario, world)
     scanner = build.rangefinder(scenario, world)
-    scan_field = field if isinstance(field, ScanField) else None
-    scan_rate = spec.perception.rate
-    scan, last_scan, n_scans = None, -1, 0
-    scan_log: list = []  # the scans the recording draws (the first MAX_LOGGED_SCANS)
+    scans = None if scanner is None else ScanSchedule(scanner, field, spec.perception.rate)
+    scan = None
     times = sample_times(spec.simulation.duration, spec.controller.rate)
     rows = TraceBuilder(
         times,
@@ -124,13 +119,8 @@ def run_physics(
         # decide: the controller on the measured pose (latency, rate and noise of the sensor), or the reference
         # loop's command
         q_meas = sensor(rows.q, k)
-        if scanner is not None and (due := math.floor(float(times[k]) * scan_rate + 1e-9)) != last_scan:
-            last_scan, n_scans = due, n_scans + 1  # a scan at the first control instant of each scan period
-            scan = scanner.scan(float(times[k]), q_meas)
-            if len(scan_log) < MAX_LOGGED_SCANS:
-                scan_log.append(scan)
-            if scan_field is not None:
-                scan_field.update(scan)
+        if scans is not None:  # a scan at the first control instant of each scan period
+            scan = scans.due(float(times[k]), q_meas)
         con = field.evaluate(q_meas) if field is not None else None
         if driver is None:
             out = yardstick(q_meas, float(times[k]), con)
@@ -164,13 +154,8 @@ def run_physics(
         extra.update(driver.columns(n))
     else:
         info.update(controller=spec.controller.law, clipped_commands=0)
-    if scanner is not None:
-        info["perception"] = {"source": "rangefinder", "scans": n_scans, "rays": scanner.rays}
-        info["scan_log"] = {
-            "t": np.array([sc.t for sc in scan_log]),
-            "origin": np.array([sc.origin for sc in scan_log]).reshape(-1, 2),
-            "points": np.array([sc.points for sc in scan_log], dtype=np.float32).reshape(-1, scanner.rays, 2),
-        }
+    if scans is not None:
+        info.update(scans.info())
     if error is not None:
         info["error"] = error
     trace = rows.build(
