@@ -379,3 +379,21 @@ def test_a_range_scanner_sees_the_other_vehicle_where_it_is(code: Path) -> None:
         assert np.all(np.hypot(*(hits - passer.q[k, :2]).T) <= reach + 1e-6), t
     assert seen >= 10  # it was seen for at least half a second
     assert result.metrics["vehicles"]["held"]["physics"]["clipped_commands"] == 0
+
+
+@pytest.mark.parametrize("mode", ["physics", "kinematic"])
+def test_with_the_hull_outline_the_other_vehicles_disc_is_measured_from_the_hull(code: Path, mode: str) -> None:
+    from omnisim.core.obstacles import Circle, CircleField
+
+    hull = {**LAW7, "penalty": {"c": 1.0, "epsilon": 1.0}, "outline": "hull"}
+    sc = _fleet(code, [{**_passer(2.6), "name": "a", "controller": hull}, _held(code)], duration=4.0)
+    result = run_scenario(sc, mode)
+    ta, tb = (getattr(r, mode) for r in result.fleet)
+    a, b = sc.members
+    assert ta.distance.shape[1] == a.hull_geometry.n_sides != a.geometry.n_sides  # no obstacle: the disc's rows
+    near = np.flatnonzero(np.isfinite(ta.distance).any(axis=1))
+    assert near.shape[0] > 10  # it passed within ε of the disc
+    for k in near[:: max(1, near.shape[0] // 5)]:
+        disc = Circle((float(tb.q[k, 0]), float(tb.q[k, 1])), outline_radius(b.geometry))
+        want = CircleField(a.hull_geometry, [disc], reach=1.0).evaluate(ta.q[k]).distance
+        assert np.allclose(ta.distance[k], want, rtol=0, atol=1e-12)

@@ -88,7 +88,7 @@ def _agent(
     spec = sc.spec
     times = sample_times(spec.simulation.duration, spec.controller.rate)
     reach = (sc.epsilon or 0.0) if discs else 0.0
-    outline = geometry
+    outline = sc.hull_geometry if spec.controller.outline == "hull" else geometry  # as the obstacles' field's
     n_con = n_obs + (outline.n_sides * others if reach > 0 else 0)
     driver = ControllerDriver(
         build.controller(sc, believed),
