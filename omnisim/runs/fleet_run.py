@@ -139,10 +139,11 @@ def run_fleet(fleet: FleetScenario, mode: str | None = None) -> RunResult:
             tr.extra["vehicle_clearance"] = d
         clearance[name] = float(np.nanmin(np.concatenate(near)))
     vehicles: dict[str, Any] = {}
-    members = []
+    members, docs = [], []
     for i, m in enumerate(fleet.members):
         p_tr, k_tr = (phys[i] if phys else None), (kin[i] if kin else None)
         doc = build_metrics(m, p_tr, k_tr)
+        docs.append(doc)
         for name, traces in (("physics", phys), ("kinematic", kin)):
             block = doc[name]
             if traces is not None and isinstance(block, dict) and "stalled" in block:
@@ -154,25 +155,19 @@ def run_fleet(fleet: FleetScenario, mode: str | None = None) -> RunResult:
             **{k: doc[k] for k in ("physics", "kinematic", "tracking")},
             **({"error": doc["error"]} if "error" in doc else {}),
         }
-        visual = platform_visual(world.model) if world is not None and i == 0 else platform_visual(m.platform.model)
-        members.append(RunResult(m, mode, p_tr, k_tr, doc, visual, None))
+        members.append(RunResult(m, mode, p_tr, k_tr, doc, platform_visual(m.platform.model), None))
     blocks = list(vehicles.values())
     errors = [b["error"] for b in blocks if "error" in b]
     spec = fleet.spec
-    reach = all(
-        b[k]["reached_goal"] == spec.expect.reach_goal for b in blocks for k in ("physics", "kinematic") if b[k]
-    )
-    free = all(
-        (not b[k]["collided"]) == spec.expect.collision_free for b in blocks for k in ("physics", "kinematic") if b[k]
-    )
+    met = {k: all(d["expectations"][k]["met"] for d in docs) for k in ("reach_goal", "collision_free")}  # every one's
     metrics: dict[str, Any] = {
         "schema": 1,
         "scenario": fleet.name,
         "passed": bool(all(b["passed"] for b in blocks) and not errors),
         "wall_time": None,
         "expectations": {
-            "reach_goal": {"expected": spec.expect.reach_goal, "met": reach},
-            "collision_free": {"expected": spec.expect.collision_free, "met": free},
+            "reach_goal": {"expected": spec.expect.reach_goal, "met": met["reach_goal"]},
+            "collision_free": {"expected": spec.expect.collision_free, "met": met["collision_free"]},
         },
         "physics": _aggregate([b["physics"] for b in blocks]),
         "kinematic": _aggregate([b["kinematic"] for b in blocks]),
