@@ -25,10 +25,9 @@ import numpy as np
 
 from omnisim.core.motion import ObstacleTrack
 from omnisim.core.obstacles import Circle
-from omnisim.core.rotation import wrap_angle, yaw_quaternion_wxyz
+from omnisim.core.rotation import yaw_quaternion_wxyz
 from omnisim.errors import ModelError, ParameterError
 from omnisim.physics.elements import validate_model
-from omnisim.physics.geometry import geometry_from_model
 from omnisim.physics.model import compile_spec, load_spec
 from omnisim.physics.overrides import PhysicsOverrides
 from omnisim.physics.platform import Platform, held_targets
@@ -166,16 +165,7 @@ class FleetWorld:
             wheel_dofs=tuple(int(m.jnt_dofadr[j]) for j in e.wheel_joints),
             held_ctrl=(),
         )
-        v = World.__new__(World)
-        v.obstacles = self.obstacles
-        v.motion = self.motion
-        v.q0 = (float(q0[0]), float(q0[1]), float(q0[2]))
-        v.epsilon = epsilon
-        v.platform = mine
-        v.model, v.data = m, self.data
-        v.geometry = geometry_from_model(m, e, p.name)
-        v._bind()
-        return v
+        return World.view(m, self.data, mine, self.obstacles, epsilon, q0, self.motion)
 
     def reset(self) -> None:
         """Every vehicle back to its start at rest, wheels commanded to 0, the other actuators at their targets."""
@@ -184,8 +174,7 @@ class FleetWorld:
             self.data.ctrl[self._held[0]] = self._held[1]
         mujoco.mj_forward(self.model, self.data)
         for v in self.views:
-            v._theta = v.q0[2]
-            v._last_yaw = wrap_angle(v.q0[2])
+            v.restart_heading()
 
     @property
     def time(self) -> float:

@@ -164,6 +164,28 @@ class World:
         self._bind()
         self.reset()
 
+    @classmethod
+    def view(
+        cls,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        platform: Platform,
+        obstacles: Sequence[Circle],
+        epsilon: float | None,
+        q0: Sequence[float],
+        motion: ObstacleTrack | None,
+    ) -> World:
+        """A world over another's compiled ``model`` and its ``data``: one vehicle of several in one model
+        (:mod:`omnisim.physics.fleet_world`), ``platform`` holding this model's ids of that vehicle. Its owner steps
+        and resets the data; the view reads and commands its vehicle, and :meth:`restart_heading` after a reset."""
+        v = cls.__new__(cls)
+        v.obstacles, v.motion, v.q0, v.epsilon = _circles(obstacles), motion, _pose3(q0, "q0"), epsilon
+        v.platform, v.model, v.data = platform, model, data
+        v.geometry = geometry_from_model(model, platform.elements, platform.name)
+        v._bind()
+        v.restart_heading()
+        return v
+
     # --- construction ---------------------------------------------------------------------------------------------
     def _bind(self) -> None:
         m, d, p = self.model, self.data, self.platform
@@ -325,6 +347,10 @@ class World:
         if self._held is not None:  # actuators that are not wheels (a kicker, an arm) hold their initial targets
             self.data.ctrl[self._held[0]] = self._held[1]
         mujoco.mj_forward(self.model, self.data)
+        self.restart_heading()
+
+    def restart_heading(self) -> None:
+        """Start the heading unwrap again at q0's θ (with the state back at q0)."""
         self._theta = self.q0[2]
         self._last_yaw = wrap_angle(self.q0[2])
 
